@@ -1,0 +1,46 @@
+//! What the dynamics needs to know of one impact limiter: the interface between the static
+//! crush model (geometry + honeycomb, or a user-supplied F-d table) and the equations of motion.
+//!
+//! Conventions (planar motion in the vertical plane that holds the package axis):
+//! * the limiter's *own angle* `theta` (rad) is the angle between the package axis and the target
+//!   plane, positive when this limiter's end of the axis is the lower one (theta = pi/2: end drop
+//!   on this limiter, 0: side drop, negative: this end is the higher one);
+//! * `crush` (m) is the total approach of the target towards the backbone at this limiter,
+//!   measured along the vertical from first contact (d = d_ext + d_int of paper section 4);
+//! * forces are in newtons, the static resistance before any dynamic multiplier.
+
+/// One impact limiter as seen by the equations of motion.
+///
+/// Implemented by the geometry-based crush table (static F-d curves over theta, paper section 4)
+/// and by user-supplied tabulated curves; tests use closed-form doubles (linear spring, constant
+/// force).
+pub trait LimiterModel: Send + Sync {
+    /// Depth of the limiter envelope's lowest point below the package CG, measured along the
+    /// vertical, at own angle `theta` (the support function of the envelope: max over the envelope
+    /// of x sin(theta) + r cos(theta), x measured outward along the axis from the CG).
+    fn support_depth(&self, theta: f64) -> f64;
+
+    /// Horizontal distance from the CG to the centre of the contact footprint, measured along the
+    /// horizontal projection of the axis, positive towards this limiter's end, at own angle
+    /// `theta` and total crush `crush` (the moment arm of the contact force about the CG).
+    fn contact_arm(&self, theta: f64, crush: f64) -> f64;
+
+    /// Static resistance f(d) (N) at own angle `theta` and total crush `crush` (paper section 4,
+    /// F = min(p1 A1, p2 A2) integrated over the crush history). Zero for crush <= 0.
+    fn static_force(&self, theta: f64, crush: f64) -> f64;
+
+    /// Split of a total crush into (external, internal) interface crush (m) at `theta`.
+    fn crush_split(&self, theta: f64, crush: f64) -> (f64, f64);
+
+    /// Available crush (m) at `theta`: the vertical distance from the envelope's lowest point to
+    /// the backbone's lowest point. A crush that reaches it means the overpack hits the target.
+    fn available_crush(&self, theta: f64) -> f64;
+
+    /// Dynamic multiplier z (dimensionless, paper section 6) at `theta`, `crush` and local crush
+    /// velocity `v` (m/s, positive when crushing): z = a + b v for the linear law.
+    fn dynamic_factor(&self, theta: f64, crush: f64, v: f64) -> f64;
+
+    /// Stiffness (N/m) of the elastic unloading/reloading line below the maximum crush
+    /// (plastic memory: crush is permanent, unloading follows this line from the maximum).
+    fn unloading_stiffness(&self) -> f64;
+}
