@@ -1,1 +1,146 @@
-fn main() {}
+//! `caskdrop`: the command-line tool over the caskdrop library. It parses arguments, calls one
+//! library function per subcommand and prints or writes what comes back.
+
+use anyhow::{bail, Context, Result};
+use caskdrop::crush::{drop_angle, CrushCurve, CrushSettings};
+use caskdrop::deck::{builtin_example, load_deck, HISTAR100_NAME};
+use caskdrop::package::{End, Package};
+use caskdrop::report::fd::{check_tables, fd_table};
+use caskdrop::units::UnitSystem;
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::{Path, PathBuf};
+
+#[derive(Parser)]
+#[command(
+    name = "caskdrop",
+    version,
+    about = "Impact-limiter crush and 9 m drop prediction for transport packages (interpenetration F-d model)",
+    long_about = "caskdrop predicts how a transport package with crushable honeycomb impact limiters responds to the regulatory 9 m drop onto an unyielding target, by the interpenetration force-crush model of Singh, Soler and Bullard (HI-STAR 100). Without a DECK every command uses the built-in HI-STAR 100-like example (geometry inferred)."
+)]
+struct Cli {
+    /// Units of every printed table: us (in, lb, kip, psi) or si (mm, kg, kN, MPa)
+    #[arg(long, global = true, value_enum, default_value = "us")]
+    units: Units,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Units {
+    Us,
+    Si,
+}
+
+impl From<Units> for UnitSystem {
+    fn from(u: Units) -> Self {
+        match u {
+            Units::Us => UnitSystem::Us,
+            Units::Si => UnitSystem::Si,
+        }
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Which {
+    Top,
+    Bottom,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
+    /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
+    Check {
+        /// input deck (TOML); the built-in example when omitted
+        deck: Option<PathBuf>,
+        /// build the replica at this scale (lengths s, masses s^3, inertia s^5)
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+    },
+    /// Static force-crush curve of a limiter at a drop angle (paper section 4)
+    Fd {
+        /// input deck (TOML); the built-in example when omitted
+        deck: Option<PathBuf>,
+        /// drop angle: angle of the package axis with the target, deg (0 = side, 90 = end)
+        #[arg(long, allow_hyphen_values = true)]
+        theta: f64,
+        /// replica scale (e.g. 0.125 for the paper's 1/8-scale static tests)
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// which limiter
+        #[arg(long, value_enum, default_value = "top")]
+        limiter: Which,
+        /// write every point of the curve to this CSV file
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// print every n-th point (the CSV has all)
+        #[arg(long, default_value_t = 20)]
+        every: usize,
+        /// crush increments from 0 to the available crush
+        #[arg(long, default_value_t = 400)]
+        steps: usize,
+    },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("error: {e:#}");
+        std::process::exit(2);
+    }
+}
+
+fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
+    if !(scale.is_finite() && scale > 0.0) {
+        bail!("--scale {scale}: expected a positive number (e.g. 0.25 for a quarter-scale model)");
+    }
+    let (p, name) = match deck {
+        Some(path) => (load_deck(path)?, path.display().to_string()),
+        None => (builtin_example()?, HISTAR100_NAME.to_string()),
+    };
+    Ok((if scale == 1.0 { p } else { p.scaled(scale) }, name))
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let u: UnitSystem = cli.units.into();
+    match cli.command {
+        Command::Check { deck, scale } => {
+            let (p, name) = load(&deck, scale)?;
+            for t in check_tables(&p, &name, u) {
+                println!("{}", t.to_text());
+            }
+        }
+        Command::Fd {
+            deck,
+            theta,
+            scale,
+            limiter,
+            csv,
+            every,
+            steps,
+        } => {
+            let th = drop_angle(theta)?;
+            let (p, _) = load(&deck, scale)?;
+            let end = match limiter {
+                Which::Top => End::Top,
+                Which::Bottom => End::Bottom,
+            };
+            let settings = CrushSettings {
+                steps,
+                ..CrushSettings::default()
+            };
+            let c = CrushCurve::compute(&p.limiter(end).geometry, &p.materials, th, settings)?;
+            let t = fd_table(&p, end, &c, u, every);
+            println!("{}", t.to_text());
+            if let Some(path) = csv {
+                write(&path, &fd_table(&p, end, &c, u, 1).to_csv())?;
+                println!("wrote {}", path.display());
+            }
+        }
+    }
+    Ok(())
+}

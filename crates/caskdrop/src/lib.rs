@@ -8,5 +8,11 @@
 //! `testdata` (accelerograms), `design` (envelope over orientations and tolerances), `report`.
 #![warn(missing_docs)]
 
+pub mod crush;
+pub mod deck;
 pub mod dynamics;
+pub mod geometry;
+pub mod material;
+pub mod package;
+pub mod report;
 pub mod units;

@@ -1,0 +1,287 @@
+//! Static force-crush (F-d) model (paper section 4): interpenetration at two interfaces and the
+//! inequality test at every crush increment.
+//!
+//! At each increment of total crush d -> d + delta, the two candidate resisting forces are
+//!
+//! ```text
+//!   F_ext = sum_z p_z(eps) A1_z(d_ext + delta)     (target into the envelope)
+//!   F_int = sum_z p_z(eps) A2_z(d_int + delta)     (backbone into the honeycomb)
+//! ```
+//!
+//! and the increment goes to the interface with the smaller one (p1 A1 < p2 A2: external crush,
+//! otherwise internal); F(d + delta) is that smaller force and d = d_ext + d_int. A_z are the
+//! off-axis-weighted areas of honeycomb zone z ([`crate::geometry::footprint`]).
+//!
+//! Strain. The paper does not say which thickness turns crush into the strain of its pressure
+//! law. caskdrop uses the honeycomb depth along the vertical between the envelope's and the
+//! backbone's lowest points, which is the available crush T(theta), and the total crush:
+//! eps = (d_ext + d_int) / T(theta) at both interfaces. The column of honeycomb between the
+//! backbone's lowest point and the target is compacted by both crush fronts, so lock-up stiffens
+//! both interfaces together as d approaches T, and d = T is the crush at which the backbone
+//! would reach the target (bottoming): the curve ends there and says so.
+
+use crate::geometry::{
+    interpenetration, Orientation, Resolution, RigidCore, SolidOfRevolution, ZoneMap,
+};
+use crate::material::Material;
+use serde::Serialize;
+
+/// The interface that takes a crush increment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CrushSite {
+    /// target into the envelope (p1 A1 <= p2 A2)
+    External,
+    /// backbone into the honeycomb (p2 A2 < p1 A1)
+    Internal,
+}
+
+/// Numerical settings of the F-d computation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrushSettings {
+    /// crush increments from 0 to the available crush
+    pub steps: usize,
+    /// interpenetration grid
+    pub resolution: Resolution,
+}
+
+impl Default for CrushSettings {
+    fn default() -> Self {
+        CrushSettings {
+            steps: 400,
+            resolution: Resolution::default(),
+        }
+    }
+}
+
+/// The crushable part of one limiter in its own frame (s outward along the axis): envelope,
+/// rigid core (backbone and overpack, cut to the envelope's axial range) and honeycomb zones.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimiterGeometry {
+    /// outer envelope of the limiter
+    pub envelope: SolidOfRevolution,
+    /// rigid backbone and overpack over the limiter
+    pub core: RigidCore,
+    /// honeycomb zones
+    pub zones: ZoneMap,
+}
+
+/// A static F-d curve at one orientation, with its history: crush at each interface, areas per
+/// zone, absorbed energy.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrushCurve {
+    /// own angle theta (rad)
+    pub theta: f64,
+    /// available crush T(theta) (m): envelope lowest point to backbone lowest point
+    pub available: f64,
+    /// depth of the envelope's lowest point below the limiter-frame origin (m)
+    pub envelope_support: f64,
+    /// zone names, in the order of the per-zone columns
+    pub zone_names: Vec<String>,
+    /// total crush d (m), from 0 to `available`
+    pub d: Vec<f64>,
+    /// static resisting force F(d) (N)
+    pub force: Vec<f64>,
+    /// external-interface crush (m)
+    pub d_ext: Vec<f64>,
+    /// internal-interface crush (m)
+    pub d_int: Vec<f64>,
+    /// which interface took the increment ending at each point (the first point: External)
+    pub site: Vec<CrushSite>,
+    /// geometric external area per zone at d_ext (m^2): area_ext[zone][k]
+    pub area_ext: Vec<Vec<f64>>,
+    /// geometric internal area per zone at d_int (m^2)
+    pub area_int: Vec<Vec<f64>>,
+    /// force carried by each zone at the crushing interface (N): zone_force[zone][k]
+    pub zone_force: Vec<Vec<f64>>,
+    /// u of the external footprint's force centroid (m, limiter frame)
+    pub centroid_u: Vec<f64>,
+    /// absorbed energy, integral of F dd (trapezoid) (J)
+    pub energy: Vec<f64>,
+    /// total crush at which the strain reaches the lock-up strain of the weakest-locking zone
+    pub lockup_crush: f64,
+}
+
+/// Why an F-d curve cannot be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CrushError {
+    /// no honeycomb between envelope and backbone at this angle
+    #[error("available crush at theta = {theta_deg:.3} deg is {available} m: the backbone reaches the envelope's lowest point (no honeycomb between them)")]
+    NoCrush {
+        /// angle, deg
+        theta_deg: f64,
+        /// available crush, m
+        available: f64,
+    },
+    /// a zone names a material that is not there
+    #[error("zone '{zone}' refers to material index {index}, but only {count} materials exist")]
+    MissingMaterial {
+        /// zone
+        zone: String,
+        /// index
+        index: usize,
+        /// number of materials
+        count: usize,
+    },
+    /// a drop angle outside [0, 90] deg
+    #[error("drop angle theta = {0} deg is outside [0, 90] deg (0 = side drop, 90 = end drop)")]
+    Angle(f64),
+    /// bad settings
+    #[error("crush settings need at least 2 steps and a grid of at least 4 x 4 (got {steps} steps, {strips} x {nodes})")]
+    Settings {
+        /// steps
+        steps: usize,
+        /// strips
+        strips: usize,
+        /// nodes
+        nodes: usize,
+    },
+}
+
+/// Check a user's drop angle (deg, the angle of the axis with the target) and return it in rad.
+pub fn drop_angle(theta_deg: f64) -> Result<f64, CrushError> {
+    if theta_deg.is_finite() && (0.0..=90.0).contains(&theta_deg) {
+        Ok(theta_deg.to_radians())
+    } else {
+        Err(CrushError::Angle(theta_deg))
+    }
+}
+
+impl CrushCurve {
+    /// Compute the static F-d curve of `geom` at own angle `theta` (rad), paper section 4.
+    pub fn compute(
+        geom: &LimiterGeometry,
+        materials: &[Material],
+        theta: f64,
+        settings: CrushSettings,
+    ) -> Result<CrushCurve, CrushError> {
+        let res = settings.resolution;
+        if settings.steps < 2 || res.strips < 4 || res.nodes_v < 4 {
+            return Err(CrushError::Settings {
+                steps: settings.steps,
+                strips: res.strips,
+                nodes: res.nodes_v,
+            });
+        }
+        for z in &geom.zones.zones {
+            if z.material >= materials.len() {
+                return Err(CrushError::MissingMaterial {
+                    zone: z.name.clone(),
+                    index: z.material,
+                    count: materials.len(),
+                });
+            }
+        }
+        let o = Orientation::new(theta);
+        let available = geom.envelope.support(o) - geom.core.support(o);
+        if available <= 0.0 || !available.is_finite() {
+            return Err(CrushError::NoCrush {
+                theta_deg: theta.to_degrees(),
+                available,
+            });
+        }
+        let n = settings.steps;
+        let delta = available / n as f64;
+        let ip = interpenetration(
+            &geom.envelope,
+            &geom.core,
+            &geom.zones,
+            o,
+            delta,
+            n + 1,
+            res,
+        );
+        let zones = &geom.zones.zones;
+        let nz = zones.len();
+        let laws: Vec<&Material> = zones.iter().map(|z| &materials[z.material]).collect();
+        let zone_forces = |areas: &[Vec<f64>], k: usize, eps: f64| -> Vec<f64> {
+            (0..nz)
+                .map(|z| zones[z].crush_strength * laws[z].law.ratio(eps) * areas[z][k])
+                .collect()
+        };
+
+        let mut curve = CrushCurve {
+            theta,
+            available,
+            envelope_support: ip.envelope_support,
+            zone_names: zones.iter().map(|z| z.name.clone()).collect(),
+            d: vec![0.0],
+            force: vec![0.0],
+            d_ext: vec![0.0],
+            d_int: vec![0.0],
+            site: vec![CrushSite::External],
+            area_ext: (0..nz).map(|z| vec![ip.external.area[z][0]]).collect(),
+            area_int: (0..nz).map(|z| vec![ip.internal.area[z][0]]).collect(),
+            zone_force: vec![vec![0.0]; nz],
+            centroid_u: vec![ip.external.centroid_u(0)],
+            energy: vec![0.0],
+            lockup_crush: laws
+                .iter()
+                .map(|m| m.law.lockup_strain())
+                .fold(1.0, f64::min)
+                * available,
+        };
+        let (mut ke, mut ki) = (0usize, 0usize);
+        for step in 1..=n {
+            let eps = step as f64 / n as f64;
+            let fe = zone_forces(&ip.external.weighted, ke + 1, eps);
+            let fi = zone_forces(&ip.internal.weighted, ki + 1, eps);
+            let (se, si): (f64, f64) = (fe.iter().sum(), fi.iter().sum());
+            // the inequality test: the weaker interface crushes
+            let (site, f, parts) = if se <= si {
+                ke += 1;
+                (CrushSite::External, se, fe)
+            } else {
+                ki += 1;
+                (CrushSite::Internal, si, fi)
+            };
+            let d = step as f64 * delta;
+            let e_prev = curve.energy[step - 1];
+            let f_prev = curve.force[step - 1];
+            curve.d.push(d);
+            curve.force.push(f);
+            curve.d_ext.push(ke as f64 * delta);
+            curve.d_int.push(ki as f64 * delta);
+            curve.site.push(site);
+            for (z, part) in parts.into_iter().enumerate() {
+                curve.area_ext[z].push(ip.external.area[z][ke]);
+                curve.area_int[z].push(ip.internal.area[z][ki]);
+                curve.zone_force[z].push(part);
+            }
+            curve.centroid_u.push(ip.external.centroid_u(ke.max(1)));
+            curve.energy.push(e_prev + 0.5 * (f + f_prev) * delta);
+        }
+        Ok(curve)
+    }
+
+    /// Static force at total crush `d` (linear interpolation; 0 for d <= 0; the last value past
+    /// the end, where the limiter has bottomed out).
+    pub fn force_at(&self, d: f64) -> f64 {
+        self.interp(&self.force, d)
+    }
+
+    /// Linear interpolation of a per-point column at crush `d` (clamped to the curve).
+    pub fn interp(&self, col: &[f64], d: f64) -> f64 {
+        if d <= 0.0 {
+            return col[0];
+        }
+        let n = self.d.len() - 1;
+        let x = d / self.available * n as f64;
+        if x >= n as f64 {
+            return col[n];
+        }
+        let i = x.floor() as usize;
+        let f = x - i as f64;
+        col[i] * (1.0 - f) + col[i + 1] * f
+    }
+
+    /// Total geometric external area at point k.
+    pub fn total_area_ext(&self, k: usize) -> f64 {
+        self.area_ext.iter().map(|a| a[k]).sum()
+    }
+
+    /// Total geometric internal area at point k.
+    pub fn total_area_int(&self, k: usize) -> f64 {
+        self.area_int.iter().map(|a| a[k]).sum()
+    }
+}

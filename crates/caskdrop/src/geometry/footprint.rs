@@ -1,0 +1,718 @@
+//! Interpenetration areas (paper section 4): the area of the external interface (target into
+//! the limiter envelope) and of the internal interface (rigid backbone and overpack into the
+//! honeycomb) as functions of approach, split by honeycomb zone.
+//!
+//! Method. For a solid seen from below, the footprint at approach d is the set of target-plane
+//! points (u, v) whose vertical column meets the solid's bottom surface within d of its lowest
+//! point: A(d) = |{(u, v) : h(u, v) <= d}| with h the bottom-surface height field. For a solid of
+//! revolution h is non-decreasing in |v| (the set of the column inside the solid shrinks as the
+//! column moves off the axis plane), so each strip of constant u is sampled at nodes in v until h
+//! passes the largest approach of interest. The strip's measure {v : h <= d} is integrated exactly
+//! for the piecewise-linear interpolant of h in v (each half-interval is a linear ramp in d), the
+//! strips are summed by the midpoint rule in u, and every ramp is accumulated onto the d grid at
+//! once through its first and second differences, so the whole curve A(d) costs one pass over the
+//! columns.
+
+use super::solid::{Orientation, RigidCore, SolidOfRevolution};
+use super::zones::ZoneMap;
+
+/// Resolution of the interpenetration computation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resolution {
+    /// number of cells along the footprint's length (u)
+    pub strips: usize,
+    /// number of cells across the half-width (v in [0, R_max])
+    pub nodes_v: usize,
+    /// how many times a cell that straddles an edge is subdivided 2 x 2
+    pub edge_depth: u32,
+    /// bisection steps locating an edge on a mid-line
+    pub edge_iterations: u32,
+}
+
+impl Default for Resolution {
+    fn default() -> Self {
+        Resolution {
+            strips: 160,
+            nodes_v: 80,
+            edge_depth: 2,
+            edge_iterations: 10,
+        }
+    }
+}
+
+impl Resolution {
+    /// Twice as fine in both directions (for convergence checks).
+    pub fn refined(self) -> Self {
+        Resolution {
+            strips: self.strips * 2,
+            nodes_v: self.nodes_v * 2,
+            ..self
+        }
+    }
+}
+
+/// Area tables of one interface on the approach grid d_k = k delta, k = 0..=n.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InterfaceAreas {
+    /// grid step delta (m)
+    pub delta: f64,
+    /// geometric area per zone per node, area[zone][k] (m^2)
+    pub area: Vec<Vec<f64>>,
+    /// off-axis-weighted area per zone per node: sum of k_c dA over the footprint (m^2), where
+    /// k_c is the off-axis strength factor of the column
+    pub weighted: Vec<Vec<f64>>,
+    /// first moment of the strength-weighted footprint about u = 0: sum of p_c k_c u dA (N m)
+    pub moment_u: Vec<f64>,
+    /// sum of p_c k_c dA (N), the plateau force, used with `moment_u` for the centroid
+    pub plateau_force: Vec<f64>,
+}
+
+impl InterfaceAreas {
+    fn zeros(zones: usize, nodes: usize, delta: f64) -> Self {
+        InterfaceAreas {
+            delta,
+            area: vec![vec![0.0; nodes]; zones],
+            weighted: vec![vec![0.0; nodes]; zones],
+            moment_u: vec![0.0; nodes],
+            plateau_force: vec![0.0; nodes],
+        }
+    }
+    /// Total geometric area at node k.
+    pub fn total_area(&self, k: usize) -> f64 {
+        self.area.iter().map(|a| a[k]).sum()
+    }
+    /// u of the centroid of the strength-weighted footprint at node k (0 where it is empty).
+    pub fn centroid_u(&self, k: usize) -> f64 {
+        if self.plateau_force[k] > 0.0 {
+            self.moment_u[k] / self.plateau_force[k]
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Accumulator of truncated powers c (d - a)_+^n, n = 0, 1, 2, on the grid d_k = k delta,
+/// exact at the nodes: with b the first node at or after a and e = d_b - a,
+/// (d_k - a)^2 = e^2 + 2 e (k - b) delta + (k - b)^2 delta^2 for k >= b, so each term is three
+/// deposits at node b and three running sums recover all values in one pass.
+struct PowGrid {
+    delta: f64,
+    c0: Vec<f64>,
+    c1: Vec<f64>,
+    c2: Vec<f64>,
+}
+
+impl PowGrid {
+    fn new(nodes: usize, delta: f64) -> Self {
+        PowGrid {
+            delta,
+            c0: vec![0.0; nodes],
+            c1: vec![0.0; nodes],
+            c2: vec![0.0; nodes],
+        }
+    }
+    /// First node index with d_k >= a (clamped at 0), or None beyond the grid.
+    fn first_node(&self, a: f64) -> Option<usize> {
+        let b = if a <= 0.0 {
+            0
+        } else {
+            (a / self.delta).ceil() as usize
+        };
+        (b < self.c0.len()).then_some(b)
+    }
+    /// c (d - a)_+^0 (a step).
+    fn step(&mut self, a: f64, c: f64) {
+        if let Some(b) = self.first_node(a) {
+            self.c0[b] += c;
+        }
+    }
+    /// c (d - a)_+ (a ramp).
+    fn ramp(&mut self, a: f64, c: f64) {
+        if let Some(b) = self.first_node(a) {
+            let e = b as f64 * self.delta - a;
+            self.c0[b] += c * e;
+            self.c1[b] += c * self.delta;
+        }
+    }
+    /// c (d - a)_+^2.
+    fn quad(&mut self, a: f64, c: f64) {
+        if let Some(b) = self.first_node(a) {
+            let e = b as f64 * self.delta - a;
+            self.c0[b] += c * e * e;
+            self.c1[b] += 2.0 * c * e * self.delta;
+            self.c2[b] += c * self.delta * self.delta;
+        }
+    }
+    /// Weight w spread as a linear ramp from 0 at d = lo to w at d = hi (the measure of a segment
+    /// on which h is linear from lo to hi).
+    fn linear(&mut self, lo: f64, hi: f64, w: f64) {
+        let h = hi - lo;
+        if h <= 1e-9 * self.delta {
+            self.step(lo, w);
+        } else {
+            self.ramp(lo, w / h);
+            self.ramp(hi, -w / h);
+        }
+    }
+    /// Weight w times the fraction of a triangle on which the linear h is <= d, vertices at
+    /// heights h1 <= h2 <= h3 (sorted here): a piecewise quadratic in d,
+    /// F = [(d-h1)_+^2 / (a H) - (d-h2)_+^2 H / (a b H) + (d-h3)_+^2 / (b H)], a = h2 - h1,
+    /// b = h3 - h2, H = a + b, with its limits when a or b vanish.
+    fn triangle(&mut self, mut h: [f64; 3], w: f64) {
+        h.sort_by(f64::total_cmp);
+        let [h1, h2, h3] = h;
+        let big = h3 - h1;
+        if big <= 1e-9 * self.delta {
+            self.step(h1, w);
+            return;
+        }
+        let (a, b) = (h2 - h1, h3 - h2);
+        let tiny = 1e-4 * big;
+        if a <= tiny {
+            self.ramp(h1, 2.0 * w / big);
+            self.quad(h1, -w / (big * big));
+            self.quad(h3, w / (big * big));
+        } else if b <= tiny {
+            self.quad(h1, w / (big * big));
+            self.quad(h3, -w / (big * big));
+            self.ramp(h3, -2.0 * w / big);
+        } else {
+            self.quad(h1, w / (a * big));
+            self.quad(h2, -w / (a * b));
+            self.quad(h3, w / (b * big));
+        }
+    }
+    /// Values at the nodes.
+    fn values(&self) -> Vec<f64> {
+        let n = self.c0.len();
+        let mut out = Vec::with_capacity(n);
+        // running sums: p0 = sum c0, p1 = sum c1, lin = sum c1 (k - b), p2 = sum c2,
+        // l2 = sum c2 (k - b), q2 = sum c2 (k - b)^2
+        let (mut p0, mut p1, mut lin, mut p2, mut l2, mut q2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for k in 0..n {
+            if k > 0 {
+                lin += p1;
+                q2 += 2.0 * l2 + p2;
+                l2 += p2;
+            }
+            p0 += self.c0[k];
+            p1 += self.c1[k];
+            p2 += self.c2[k];
+            out.push(p0 + lin + q2);
+        }
+        out
+    }
+}
+
+/// Accumulators for one interface: per zone area and weighted area, moment and plateau force.
+struct Accum {
+    area: Vec<PowGrid>,
+    weighted: Vec<PowGrid>,
+    moment: PowGrid,
+    plateau: PowGrid,
+}
+
+/// What one piece of footprint carries, per unit of its measure.
+#[derive(Clone, Copy)]
+struct Carried {
+    zone: usize,
+    factor: f64,
+    strength: f64,
+    u: f64,
+}
+
+impl Accum {
+    fn new(zones: usize, nodes: usize, delta: f64) -> Self {
+        let g = || PowGrid::new(nodes, delta);
+        Accum {
+            area: (0..zones).map(|_| g()).collect(),
+            weighted: (0..zones).map(|_| g()).collect(),
+            moment: g(),
+            plateau: g(),
+        }
+    }
+    fn each(&mut self, c: Carried, da: f64, mut f: impl FnMut(&mut PowGrid, f64)) {
+        f(&mut self.area[c.zone], da);
+        f(&mut self.weighted[c.zone], da * c.factor);
+        f(&mut self.plateau, da * c.factor * c.strength);
+        f(&mut self.moment, da * c.factor * c.strength * c.u);
+    }
+    fn segment(&mut self, lo: f64, hi: f64, da: f64, col: &Column, u: f64) {
+        let Some(zone) = col.zone else { return };
+        let c = Carried {
+            zone,
+            factor: col.factor,
+            strength: col.strength,
+            u,
+        };
+        self.each(c, da, |g, w| g.linear(lo, hi, w));
+    }
+    fn triangle(&mut self, cols: [&Column; 3], us: [f64; 3], da: f64) {
+        let Some(zone) = cols[0].zone else { return };
+        let c = Carried {
+            zone,
+            factor: (cols[0].factor + cols[1].factor + cols[2].factor) / 3.0,
+            strength: cols[0].strength,
+            u: (us[0] + us[1] + us[2]) / 3.0,
+        };
+        let h = [cols[0].h, cols[1].h, cols[2].h];
+        self.each(c, da, |g, w| g.triangle(h, w));
+    }
+    fn finish(self, delta: f64) -> InterfaceAreas {
+        let nodes = self.moment.c0.len();
+        let mut out = InterfaceAreas::zeros(self.area.len(), nodes, delta);
+        out.area = self.area.iter().map(PowGrid::values).collect();
+        out.weighted = self.weighted.iter().map(PowGrid::values).collect();
+        out.moment_u = self.moment.values();
+        out.plateau_force = self.plateau.values();
+        out
+    }
+}
+
+/// One sampled column: height above the lowest point (m, infinite when the column misses or has
+/// no honeycomb at the interface), zone of the honeycomb at the interface and its strength factor.
+#[derive(Debug, Clone, Copy)]
+struct Column {
+    h: f64,
+    /// geometric height, also for columns without honeycomb at the interface (for the scan)
+    geo: f64,
+    zone: Option<usize>,
+    factor: f64,
+    strength: f64,
+    /// surface and zone identity: the height field is smooth between columns of equal id
+    id: u64,
+}
+
+const MISS: Column = Column {
+    h: f64::INFINITY,
+    geo: f64::INFINITY,
+    zone: None,
+    factor: 0.0,
+    strength: 0.0,
+    id: u64::MAX,
+};
+
+/// Which interface a height field describes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Interface {
+    External,
+    Internal,
+}
+
+/// The external and internal interpenetration areas of one limiter at one orientation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Interpenetration {
+    /// target into the limiter envelope
+    pub external: InterfaceAreas,
+    /// backbone and overpack into the honeycomb
+    pub internal: InterfaceAreas,
+    /// depth of the envelope's lowest point (m, in the limiter frame)
+    pub envelope_support: f64,
+    /// depth of the rigid core's lowest point over honeycomb (m)
+    pub core_support: f64,
+}
+
+impl Interpenetration {
+    /// Available crush: envelope lowest point to backbone lowest point along the vertical.
+    pub fn available_crush(&self) -> f64 {
+        self.envelope_support - self.core_support
+    }
+}
+
+/// Compute both interfaces' area tables at orientation `o` on the grid d_k = k delta,
+/// k = 0..=nodes-1.
+pub fn interpenetration(
+    envelope: &SolidOfRevolution,
+    core: &RigidCore,
+    zones: &ZoneMap,
+    o: Orientation,
+    delta: f64,
+    nodes: usize,
+    res: Resolution,
+) -> Interpenetration {
+    let env_support = envelope.support(o);
+    let core_support = core.support(o);
+    let d_max = delta * (nodes - 1) as f64;
+    let scale = envelope.max_radius().max(1e-9);
+    let inward = 1e-7 * scale;
+    let r_max = envelope.max_radius();
+
+    let mut breaks: Vec<f64> = envelope.profile.iter().map(|p| p.0 * o.cos).collect();
+    for part in &core.parts {
+        breaks.extend(part.profile.iter().map(|p| p.0 * o.cos));
+    }
+    for z in &zones.zones {
+        for g in &z.regions {
+            breaks.extend(
+                [g.s_min, g.s_max]
+                    .iter()
+                    .filter(|s| s.is_finite())
+                    .map(|s| s * o.cos),
+            );
+        }
+    }
+    let external = height_field_areas(
+        envelope,
+        &breaks,
+        res,
+        o,
+        d_max,
+        zones.len(),
+        nodes,
+        delta,
+        |u, v| {
+            let Some((t, sid)) = envelope.column_exit_surface(o, u, v) else {
+                return MISS;
+            };
+            let (s, y, z) = o.point(u, v, t - inward);
+            let c = classify(
+                zones,
+                core,
+                envelope,
+                o,
+                s,
+                y,
+                z,
+                env_support - t,
+                Interface::External,
+            );
+            Column {
+                id: with_surface(c.id, sid),
+                ..c
+            }
+        },
+        r_max,
+    );
+    let internal = height_field_areas(
+        envelope,
+        &breaks,
+        res,
+        o,
+        d_max,
+        zones.len(),
+        nodes,
+        delta,
+        |u, v| {
+            let Some((t, sid)) = core.column_exit_surface(o, u, v) else {
+                return MISS;
+            };
+            let (s, y, z) = o.point(u, v, t + inward);
+            let c = classify(
+                zones,
+                core,
+                envelope,
+                o,
+                s,
+                y,
+                z,
+                core_support - t,
+                Interface::Internal,
+            );
+            Column {
+                id: with_surface(c.id, sid),
+                ..c
+            }
+        },
+        r_max,
+    );
+    Interpenetration {
+        external,
+        internal,
+        envelope_support: env_support,
+        core_support,
+    }
+}
+
+/// Zone and off-axis factor of the honeycomb at body point (s, y, z) next to an interface.
+#[allow(clippy::too_many_arguments)]
+fn classify(
+    zones: &ZoneMap,
+    core: &RigidCore,
+    envelope: &SolidOfRevolution,
+    o: Orientation,
+    s: f64,
+    y: f64,
+    z: f64,
+    h: f64,
+    side: Interface,
+) -> Column {
+    let r = (y * y + z * z).sqrt();
+    let none = Column {
+        geo: h,
+        id: u64::MAX - 1,
+        ..MISS
+    };
+    if side == Interface::Internal && !envelope.contains(s, r) {
+        return none; // no honeycomb between this part of the core and the target
+    }
+    if core.contains(s, r) && side == Interface::External {
+        return none;
+    }
+    match zones.zone_at(s, r) {
+        Some(zi) => {
+            let zone = &zones.zones[zi];
+            // cosine of the angle between the vertical and the cells
+            let cos_phi = match zone.cells {
+                crate::material::CellDirection::Axial => o.sin.abs(),
+                crate::material::CellDirection::Radial => {
+                    if r > 0.0 {
+                        (o.cos * z / r).abs()
+                    } else {
+                        o.cos
+                    }
+                }
+                crate::material::CellDirection::CrossCore => 1.0,
+            };
+            Column {
+                h: h.max(0.0),
+                geo: h,
+                zone: Some(zi),
+                factor: zone.cells.off_axis_factor(cos_phi, zone.transverse_ratio),
+                strength: zone.crush_strength,
+                id: zi as u64,
+            }
+        }
+        None => none,
+    }
+}
+
+/// Combine a zone id with a surface id.
+fn with_surface(zone_id: u64, surface: u32) -> u64 {
+    if zone_id >= u64::MAX - 1 {
+        zone_id ^ ((surface as u64) << 20)
+    } else {
+        zone_id | ((surface as u64) << 20)
+    }
+}
+
+/// Sample a height field on a grid of nodes (u_i, v_j) and integrate the measure of
+/// {h <= d} for every d at once.
+///
+/// * A cell whose four nodes exit through the same surface into the same zone is split into two
+///   triangles on which h is taken linear; each adds its exact piecewise-quadratic area fraction
+///   ([`PowGrid::triangle`]), so inclined faces and smooth curvature are integrated to second
+///   order in the cell size.
+/// * A cell that straddles an edge (a step of the backbone, an edge of the envelope, a zone
+///   boundary, the silhouette) is subdivided 2 x 2 up to `edge_depth` times; the cells still
+///   mixed at the bottom are integrated along their mid-line in u, with the edge located by
+///   bisection in v, so that steps in h are not smeared into ramps.
+///
+/// Each u-line is sampled in v until h passes d_max (h is non-decreasing in |v| for a solid of
+/// revolution). Node lines are placed at the projections s_i cos(theta) of the profile
+/// vertices (`breaks`), where the footprint has straight edges in a side drop.
+#[allow(clippy::too_many_arguments)]
+fn height_field_areas(
+    bounds_solid: &SolidOfRevolution,
+    breaks: &[f64],
+    res: Resolution,
+    o: Orientation,
+    d_max: f64,
+    zones: usize,
+    nodes: usize,
+    delta: f64,
+    column: impl Fn(f64, f64) -> Column,
+    r_max: f64,
+) -> InterfaceAreas {
+    let (u_lo, u_hi) = u_extent(bounds_solid, o);
+    let dv = r_max / res.nodes_v as f64;
+    let us = node_lines(u_lo, u_hi, breaks, res.strips);
+    let mut acc = Accum::new(zones, nodes, delta);
+    let scan = |u: f64| -> Vec<Column> {
+        let mut line = Vec::with_capacity(res.nodes_v + 1);
+        for j in 0..=res.nodes_v {
+            let c = column(u, j as f64 * dv);
+            let beyond = c.geo > d_max && line.last().is_some_and(|p: &Column| p.geo > d_max);
+            line.push(c);
+            if beyond {
+                break;
+            }
+        }
+        line
+    };
+    let extend = |line: &mut Vec<Column>, u: f64, len: usize| {
+        while line.len() < len {
+            let j = line.len();
+            line.push(column(u, j as f64 * dv));
+        }
+    };
+    let mut left = scan(us[0]);
+    for i in 0..us.len() - 1 {
+        let (u0, u1) = (us[i], us[i + 1]);
+        let mut right = scan(u1);
+        let len = left.len().max(right.len());
+        extend(&mut left, u0, len);
+        extend(&mut right, u1, len);
+        for j in 0..len - 1 {
+            let (v0, v1) = (j as f64 * dv, (j + 1) as f64 * dv);
+            let corners = [left[j], right[j], right[j + 1], left[j + 1]];
+            cell(
+                &mut acc,
+                &column,
+                [u0, u1, v0, v1],
+                corners,
+                res.edge_depth,
+                res.edge_iterations,
+            );
+        }
+        left = right;
+    }
+    acc.finish(delta)
+}
+
+/// Integrate one cell [u0, u1] x [v0, v1] with corners (u0 v0, u1 v0, u1 v1, u0 v1); both sides
+/// of the symmetry plane v = 0 count, hence the factor 2 in the areas.
+fn cell(
+    acc: &mut Accum,
+    column: &impl Fn(f64, f64) -> Column,
+    [u0, u1, v0, v1]: [f64; 4],
+    c: [Column; 4],
+    depth: u32,
+    iterations: u32,
+) {
+    let id = c[0].id;
+    if c.iter().all(|x| x.id == id) {
+        if c[0].zone.is_none() {
+            return;
+        }
+        let half = (u1 - u0) * (v1 - v0); // 2 sides x half the cell
+        acc.triangle([&c[0], &c[1], &c[2]], [u0, u1, u1], half);
+        acc.triangle([&c[0], &c[2], &c[3]], [u0, u1, u0], half);
+        return;
+    }
+    let (um, vm) = (0.5 * (u0 + u1), 0.5 * (v0 + v1));
+    if depth == 0 {
+        midline(acc, column, um, u1 - u0, v0, v1, iterations);
+        return;
+    }
+    let b = column(um, v0);
+    let r = column(u1, vm);
+    let t = column(um, v1);
+    let l = column(u0, vm);
+    let m = column(um, vm);
+    cell(
+        acc,
+        column,
+        [u0, um, v0, vm],
+        [c[0], b, m, l],
+        depth - 1,
+        iterations,
+    );
+    cell(
+        acc,
+        column,
+        [um, u1, v0, vm],
+        [b, c[1], r, m],
+        depth - 1,
+        iterations,
+    );
+    cell(
+        acc,
+        column,
+        [um, u1, vm, v1],
+        [m, r, c[2], t],
+        depth - 1,
+        iterations,
+    );
+    cell(
+        acc,
+        column,
+        [u0, um, vm, v1],
+        [l, m, t, c[3]],
+        depth - 1,
+        iterations,
+    );
+}
+
+/// Integrate a mixed cell along its mid-line u = um (width du), locating the edge in v by
+/// bisection and integrating each side as linear in v.
+fn midline(
+    acc: &mut Accum,
+    column: &impl Fn(f64, f64) -> Column,
+    um: f64,
+    du: f64,
+    v0: f64,
+    v1: f64,
+    iterations: u32,
+) {
+    let a = (v0, column(um, v0));
+    let b = (v1, column(um, v1));
+    if a.1.id == b.1.id {
+        interval(acc, a, b, du, um);
+        return;
+    }
+    let (mut lo, mut hi) = (a, b);
+    for _ in 0..iterations {
+        let vm = 0.5 * (lo.0 + hi.0);
+        let cm = (vm, column(um, vm));
+        if cm.1.id == a.1.id {
+            lo = cm;
+        } else {
+            hi = cm;
+        }
+    }
+    interval(acc, a, lo, du, um);
+    interval(acc, lo, hi, du, um);
+    interval(acc, hi, b, du, um);
+}
+
+/// Node lines in u over [lo, hi]: about n + 1 lines, with a line at every break point inside the
+/// range.
+fn node_lines(lo: f64, hi: f64, breaks: &[f64], n: usize) -> Vec<f64> {
+    let mut cuts: Vec<f64> = vec![lo, hi];
+    let tol = 1e-9 * (hi - lo);
+    cuts.extend(
+        breaks
+            .iter()
+            .copied()
+            .filter(|&b| b > lo + tol && b < hi - tol),
+    );
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup_by(|a, b| (*a - *b).abs() <= tol);
+    let len = hi - lo;
+    let mut out = vec![lo];
+    for w in cuts.windows(2) {
+        let m = ((w[1] - w[0]) / len * n as f64).round().max(1.0) as usize;
+        let du = (w[1] - w[0]) / m as f64;
+        out.extend((1..=m).map(|i| w[0] + i as f64 * du));
+    }
+    out
+}
+
+/// A segment between two points in v on one u-line (same surface and zone, or one side of an
+/// edge), as two halves, each linear from its point's h to the midpoint h and carrying its
+/// point's zone. A point without honeycomb (infinite h) leaves its half empty and the other half
+/// flat.
+fn interval(acc: &mut Accum, a: (f64, Column), b: (f64, Column), du: f64, u: f64) {
+    let half_area = 2.0 * du * 0.5 * (b.0 - a.0);
+    if half_area <= 0.0 {
+        return;
+    }
+    let (a, b) = (a.1, b.1);
+    let both = a.h.is_finite() && b.h.is_finite();
+    let mid = 0.5 * (a.h + b.h);
+    for c in [&a, &b] {
+        if !c.h.is_finite() {
+            continue;
+        }
+        let (lo, hi) = if both {
+            (c.h.min(mid), c.h.max(mid))
+        } else {
+            (c.h, c.h)
+        };
+        acc.segment(lo, hi, half_area, c, u);
+    }
+}
+
+/// Range of u = s cos + z sin over the solid.
+fn u_extent(solid: &SolidOfRevolution, o: Orientation) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for &(s, r) in &solid.profile {
+        for z in [-r, r] {
+            let u = s * o.cos + z * o.sin;
+            lo = lo.min(u);
+            hi = hi.max(u);
+        }
+    }
+    (lo, hi)
+}

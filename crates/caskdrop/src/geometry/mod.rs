@@ -1,0 +1,10 @@
+//! Geometry engine: solids of revolution, interpenetration areas, CG-over-corner angle and
+//! available crush (paper sections 2 and 4).
+
+pub mod footprint;
+pub mod solid;
+pub mod zones;
+
+pub use footprint::{interpenetration, InterfaceAreas, Interpenetration, Resolution};
+pub use solid::{Orientation, RigidCore, SolidOfRevolution};
+pub use zones::{HoneycombZone, Region, ZoneMap};

@@ -1,0 +1,6 @@
+//! Reports: tables (text, CSV, JSON, Markdown) of every stage's results.
+
+pub mod fd;
+pub mod table;
+
+pub use table::Table;
