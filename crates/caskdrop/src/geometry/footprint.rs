@@ -485,7 +485,7 @@ fn with_surface(zone_id: u64, surface: u32) -> u64 {
     }
 }
 
-/// Sample a height field on a grid of nodes (u_i, v_j) and integrate the measure of
+/// Sample a height field on a grid of nodes (u_i, v_j), v_j graded (see the code) and integrate the measure of
 /// {h <= d} for every d at once.
 ///
 /// * A cell whose four nodes exit through the same surface into the same zone is split into two
@@ -514,13 +514,19 @@ fn height_field_areas(
     r_max: f64,
 ) -> InterfaceAreas {
     let (u_lo, u_hi) = u_extent(bounds_solid, o);
-    let dv = r_max / res.nodes_v as f64;
+    // node v_j = R (t + t^2) / 2, t = j / n: half the uniform spacing at the symmetry plane,
+    // where side-drop footprints start and h curves most, 1.5 times it at the rim
+    let nv = res.nodes_v as f64;
+    let vj = |j: usize| {
+        let t = j as f64 / nv;
+        0.5 * r_max * (t + t * t)
+    };
     let us = node_lines(u_lo, u_hi, breaks, res.strips);
     let mut acc = Accum::new(zones, nodes, delta);
     let scan = |u: f64| -> Vec<Column> {
         let mut line = Vec::with_capacity(res.nodes_v + 1);
         for j in 0..=res.nodes_v {
-            let c = column(u, j as f64 * dv);
+            let c = column(u, vj(j));
             let beyond = c.geo > d_max && line.last().is_some_and(|p: &Column| p.geo > d_max);
             line.push(c);
             if beyond {
@@ -532,7 +538,7 @@ fn height_field_areas(
     let extend = |line: &mut Vec<Column>, u: f64, len: usize| {
         while line.len() < len {
             let j = line.len();
-            line.push(column(u, j as f64 * dv));
+            line.push(column(u, vj(j)));
         }
     };
     let mut left = scan(us[0]);
@@ -543,7 +549,7 @@ fn height_field_areas(
         extend(&mut left, u0, len);
         extend(&mut right, u1, len);
         for j in 0..len - 1 {
-            let (v0, v1) = (j as f64 * dv, (j + 1) as f64 * dv);
+            let (v0, v1) = (vj(j), vj(j + 1));
             let corners = [left[j], right[j], right[j + 1], left[j + 1]];
             cell(
                 &mut acc,
