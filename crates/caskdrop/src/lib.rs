@@ -9,4 +9,6 @@
 #![warn(missing_docs)]
 
 pub mod dynamics;
+pub mod plot;
+pub mod testdata;
 pub mod units;
