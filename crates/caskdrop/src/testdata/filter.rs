@@ -309,10 +309,11 @@ impl FilterSpec {
         }
     }
 
-    /// Check the sampling rule (module docs) for a record sampled at `rate_hz`.
+    /// Check the sampling rule (module docs) for a record sampled at `rate_hz`, with a relative
+    /// tolerance of 1e-6 for rates computed from rounded time stamps.
     pub fn check_rate(&self, rate_hz: f64) -> Result<(), FilterError> {
         let min = self.min_rate_hz();
-        if rate_hz.is_finite() && rate_hz >= min {
+        if rate_hz.is_finite() && rate_hz >= min * (1.0 - 1e-6) {
             Ok(())
         } else {
             Err(FilterError::SamplingTooLow {

@@ -56,6 +56,19 @@ pub fn half_sine_pulse(
         (lead + s * duration, peak * (PI * s).sin())
     }));
     p.push((lead + duration + tail, 0.0));
+    dedup_times(p)
+}
+
+/// Keep the last of points with equal times (zero lead or tail).
+fn dedup_times(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    p.dedup_by(|later, earlier| {
+        if later.0 <= earlier.0 {
+            *earlier = *later;
+            true
+        } else {
+            false
+        }
+    });
     p
 }
 
@@ -72,14 +85,14 @@ pub fn trapezoid_pulse(
     let t1 = lead + rise;
     let t2 = t1 + flat;
     let t3 = t2 + fall;
-    vec![
+    dedup_times(vec![
         (0.0, 0.0),
         (lead, 0.0),
         (t1, peak),
         (t2, peak),
         (t3, 0.0),
         (t3 + tail, 0.0),
-    ]
+    ])
 }
 
 /// A synthetic one-channel record sampled at `rate_hz` over the span of `pulse` ((t s, a m/s^2)
