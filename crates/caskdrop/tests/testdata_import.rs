@@ -36,6 +36,20 @@ fn header_units_and_positions_are_converted_to_si() {
     assert!((r.channels[0].position.unwrap() - 60.0 * INCH).abs() < 1e-12);
     assert!((r.channels[1].position.unwrap() + 60.0 * INCH).abs() < 1e-12);
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    // A flag contradicting the header: the header wins, with a warning.
+    let o = ImportOptions {
+        time_unit: Some("s".into()),
+        ..ImportOptions::default()
+    };
+    let r = parse_csv(&text, "t7.csv", &o).unwrap();
+    assert!((r.time[3] - 3e-4).abs() < 1e-15);
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.contains("--time-unit s ignored")),
+        "{:?}",
+        r.warnings
+    );
 }
 
 #[test]
@@ -49,6 +63,7 @@ fn flags_give_units_to_a_headerless_file_and_positions_override() {
         positions: vec![("ch1".into(), 0.5)],
     };
     let r = parse_csv(&text, "raw.csv", &o).unwrap();
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
     assert_eq!(r.channels[0].name, "ch1");
     assert!((r.channels[0].accel[0] - 2.0 * FOOT).abs() < 1e-12);
     assert_eq!(r.channels[0].position, Some(0.5));

@@ -95,7 +95,7 @@ pub struct AccelReport {
     pub channels: Vec<ChannelReport>,
     /// rigid-body acceleration at the CG from the positioned channels
     pub cg_fit: Option<ChannelReport>,
-    /// rms residual of the CG fit, m/s^2
+    /// rms residual of the CG fit, m/s^2 (three or more channels; two fit exactly)
     pub cg_fit_rms_residual: Option<f64>,
     /// all warnings: the record's, then the analysis'
     pub warnings: Vec<String>,
@@ -171,7 +171,8 @@ fn channel_report(
 }
 
 /// Filter, measure and scale a record. Returns the report and the filtered record (channels
-/// in m/s^2, as tested), or an error when the options are invalid or the filter cannot be
+/// in m/s^2, as tested; the CG fit appended as a last channel `CG (fit)` when there is one), or
+/// an error when the options are invalid or the filter cannot be
 /// applied at the record's sampling rate.
 pub fn analyze(
     rec: &Accelerogram,
@@ -215,9 +216,9 @@ pub fn analyze(
             let accel =
                 opts.filter
                     .apply(&c.accel, rate)
-                    .map_err(|source| TestDataError::Filter {
+                    .map_err(|error| TestDataError::Filter {
                         file: rec.source.clone(),
-                        source,
+                        error,
                     })?;
             Ok(Channel {
                 name: c.name.clone(),
@@ -278,9 +279,20 @@ pub fn analyze(
         gravity_subtracted: opts.subtract_gravity,
         channels: reports,
         cg_fit,
-        cg_fit_rms_residual: fit.map(|f| f.rms_residual),
+        cg_fit_rms_residual: fit
+            .as_ref()
+            .filter(|f| f.channels.len() > 2)
+            .map(|f| f.rms_residual),
         warnings,
     };
+    let mut channels = channels;
+    if let Some(f) = fit {
+        channels.push(Channel {
+            name: "CG (fit)".into(),
+            accel: f.a_cg,
+            position: Some(0.0),
+        });
+    }
     let filtered = Accelerogram {
         time: rec.time.clone(),
         channels,

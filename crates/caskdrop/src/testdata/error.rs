@@ -7,12 +7,12 @@ use crate::testdata::filter::FilterError;
 #[derive(Debug, thiserror::Error)]
 pub enum TestDataError {
     /// The file could not be read.
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read: {error}")]
     Io {
         /// the file
         file: String,
         /// the I/O error
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A header field (column name, unit or positions comment) is not understood.
     #[error("{file}:{line}: column {column}: '{value}': {reason}")]
@@ -107,12 +107,12 @@ pub enum TestDataError {
         needed: usize,
     },
     /// The filter cannot be applied to this record (e.g. sampling rate too low).
-    #[error("{file}: {source}")]
+    #[error("{file}: {error}")]
     Filter {
         /// the file
         file: String,
         /// the filter error
-        source: FilterError,
+        error: FilterError,
     },
     /// An analysis option is invalid (scale, drop height, generator parameters).
     #[error("{file}: invalid option: {reason}")]

@@ -112,9 +112,9 @@ fn delimiter(line: &str) -> char {
 /// Read an accelerogram CSV file (format in the module docs).
 pub fn read_csv(path: &Path, opts: &ImportOptions) -> Result<Accelerogram, TestDataError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| TestDataError::Io {
+    let text = std::fs::read_to_string(path).map_err(|error| TestDataError::Io {
         file: file.clone(),
-        source,
+        error,
     })?;
     parse_csv(&text, &file, opts)
 }
@@ -157,6 +157,7 @@ fn header_columns(
     file: &str,
     line: usize,
     opts: &ImportOptions,
+    warnings: &mut Vec<String>,
 ) -> Result<Vec<Column>, TestDataError> {
     fields
         .iter()
@@ -175,6 +176,14 @@ fn header_columns(
                 value,
                 reason,
             };
+            if let (Some(u), Some(f)) = (&unit, flag) {
+                if normalize_unit(u) != normalize_unit(f) {
+                    warnings.push(format!(
+                        "column {} ({name}): header unit '{u}' used, {what} {f} ignored",
+                        i + 1
+                    ));
+                }
+            }
             let unit = unit.or_else(|| flag.clone()).ok_or_else(|| {
                 err(
                     f.trim().to_string(),
@@ -199,6 +208,7 @@ pub fn parse_csv(
     opts: &ImportOptions,
 ) -> Result<Accelerogram, TestDataError> {
     let mut positions: Vec<(String, f64)> = Vec::new();
+    let mut warnings = Vec::new();
     let mut columns: Option<Vec<Column>> = None;
     let mut delim = ',';
     let mut time = Vec::new();
@@ -222,7 +232,7 @@ pub fn parse_csv(
             let fields: Vec<&str> = s.split(delim).collect();
             let numeric = fields.iter().all(|f| f.trim().parse::<f64>().is_ok());
             if !numeric {
-                let cols = header_columns(&fields, file, line, opts)?;
+                let cols = header_columns(&fields, file, line, opts, &mut warnings)?;
                 if cols.len() < 2 {
                     return Err(TestDataError::Header {
                         file: file.into(),
@@ -246,7 +256,7 @@ pub fn parse_csv(
                 })
                 .collect();
             let refs: Vec<&str> = names.iter().map(|n| n.as_str()).collect();
-            let cols = header_columns(&refs, file, line, opts)?;
+            let cols = header_columns(&refs, file, line, opts, &mut warnings)?;
             if cols.len() < 2 {
                 return Err(TestDataError::ColumnCount {
                     file: file.into(),
@@ -327,7 +337,6 @@ pub fn parse_csv(
             })?;
         ch.position = Some(x);
     }
-    let mut warnings = Vec::new();
     warnings.extend(uniformity_warning(&time));
     for (k, ch) in channels.iter().enumerate() {
         if let Some(w) = saturation_warning(&ch.accel, &time, &lines_of_rows, k + 2, &ch.name) {

@@ -1,0 +1,301 @@
+//! `caskdrop accel`: read a drop-test accelerogram, filter it, print pulse metrics per channel
+//! (as tested and at full size), optionally write JSON and an SVG overlay plot.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use caskdrop::plot::{LinePlot, Series};
+use caskdrop::testdata::{
+    analyze, read_csv, AccelReport, Accelerogram, AnalysisOptions, FilterSpec, ImportOptions,
+    PulseMetrics,
+};
+use caskdrop::units::{parse_quantity, Quantity, G0};
+
+/// Largest number of points drawn per series (min/max per bucket keeps the peaks).
+const PLOT_POINTS: usize = 4000;
+
+/// Arguments of `caskdrop accel`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AccelArgs {
+    /// Accelerogram CSV: a time column then one column per channel, units in the header
+    /// (`time [ms], A1 [g], A2 [m/s2]`) or by --time-unit / --accel-unit
+    pub file: PathBuf,
+    /// Filter: cfc60, cfc180, cfc600, cfc1000, butter:ORDER:CUTOFF_HZ, or none
+    #[arg(long, default_value = "none")]
+    pub filter: String,
+    /// Length scale of the test article, model / full size (0.25 or 1/4 for quarter scale)
+    #[arg(long, default_value = "1")]
+    pub scale: String,
+    /// Drop height, e.g. "9 m" or "30 ft": checks the velocity change against sqrt(2 g h)
+    #[arg(long)]
+    pub height: Option<String>,
+    /// Unit of the time column when the header has none (s, ms, us)
+    #[arg(long)]
+    pub time_unit: Option<String>,
+    /// Unit of the channels when the header has none (g, m/s2, ft/s2)
+    #[arg(long)]
+    pub accel_unit: Option<String>,
+    /// Sensor axial position from the CG, NAME=POSITION (e.g. A1="+60 in"); repeatable
+    #[arg(long = "position", value_name = "NAME=POSITION")]
+    pub positions: Vec<String>,
+    /// Subtract g from the deceleration in the integrals (sensors along the vertical)
+    #[arg(long)]
+    pub subtract_g: bool,
+    /// Design limit for the full-size peak, e.g. "60 g" (flagged in the table, drawn in the plot)
+    #[arg(long)]
+    pub limit: Option<String>,
+    /// Write the report as JSON (SI units) to this file
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Write an SVG plot of the filtered channels (full size) to this file
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+}
+
+/// Parse a scale `0.25` or `1/4`.
+fn parse_scale(s: &str) -> Result<f64> {
+    let v = match s.split_once('/') {
+        Some((a, b)) => {
+            let (a, b): (f64, f64) = (a.trim().parse()?, b.trim().parse()?);
+            a / b
+        }
+        None => s.trim().parse()?,
+    };
+    if !(v.is_finite() && v > 0.0) {
+        bail!("--scale {s}: must be a positive number such as 0.25 or 1/4");
+    }
+    Ok(v)
+}
+
+fn parse_position(s: &str) -> Result<(String, f64)> {
+    let (name, val) = s
+        .split_once('=')
+        .with_context(|| format!("--position {s}: expected NAME=POSITION, e.g. A1=\"+60 in\""))?;
+    let v = val.trim();
+    let x = parse_quantity(v.strip_prefix('+').unwrap_or(v), Quantity::Length)
+        .with_context(|| format!("--position {s}"))?;
+    Ok((name.trim().to_string(), x))
+}
+
+/// Run `caskdrop accel`.
+pub fn run(args: &AccelArgs) -> Result<()> {
+    let filter: FilterSpec = args.filter.parse()?;
+    let scale = parse_scale(&args.scale).with_context(|| format!("--scale {}", args.scale))?;
+    let drop_height = args
+        .height
+        .as_deref()
+        .map(|h| parse_quantity(h, Quantity::Length).with_context(|| format!("--height {h}")))
+        .transpose()?;
+    let limit = args
+        .limit
+        .as_deref()
+        .map(|l| parse_quantity(l, Quantity::Acceleration).with_context(|| format!("--limit {l}")))
+        .transpose()?;
+    let import = ImportOptions {
+        time_unit: args.time_unit.clone(),
+        accel_unit: args.accel_unit.clone(),
+        positions: args
+            .positions
+            .iter()
+            .map(|p| parse_position(p))
+            .collect::<Result<_>>()?,
+    };
+    let rec = read_csv(&args.file, &import)?;
+    let opts = AnalysisOptions {
+        filter,
+        scale,
+        drop_height,
+        subtract_gravity: args.subtract_g,
+    };
+    let (report, filtered) = analyze(&rec, &opts)?;
+    print!("{}", table(&report, limit));
+    if let Some(path) = &args.json {
+        let doc = serde_json::json!({
+            "units": "SI: accelerations m/s^2, times s, lengths m, velocities m/s",
+            "report": report,
+        });
+        std::fs::write(path, serde_json::to_string_pretty(&doc)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("JSON written to {}", path.display());
+    }
+    if let Some(path) = &args.svg {
+        std::fs::write(path, svg(&report, &filtered, limit)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("SVG written to {}", path.display());
+    }
+    Ok(())
+}
+
+fn row(name: &str, pos: Option<f64>, m: &PulseMetrics, limit: Option<f64>) -> String {
+    let flag = match limit {
+        Some(l) if m.peak > l => "  > LIMIT",
+        _ => "",
+    };
+    format!(
+        "  {:<12} {:>9} {:>10.2} {:>10.2} {:>10.2} {:>10.2} {:>9.3} {:>10.1}{flag}\n",
+        name,
+        pos.map_or("-".into(), |x| format!("{x:.3}")),
+        m.peak / G0,
+        m.time_of_peak * 1e3,
+        m.start * 1e3,
+        m.duration * 1e3,
+        m.delta_v,
+        m.max_crush * 1e3,
+    )
+}
+
+fn metrics_table(r: &AccelReport, full: bool, limit: Option<f64>) -> String {
+    let mut s = String::new();
+    s.push_str(
+        "  channel        pos [m]   peak [g] t_peak[ms]  start[ms] dur. [ms]  dv [m/s] crush [mm]\n",
+    );
+    for c in r.channels.iter().chain(r.cg_fit.iter()) {
+        let m = if full { c.full_size } else { c.as_tested };
+        match m {
+            Some(m) => s.push_str(&row(&c.name, c.position_m, &m, limit.filter(|_| full))),
+            None => {
+                let _ = writeln!(s, "  {:<12} (no pulse)", c.name);
+            }
+        }
+    }
+    s
+}
+
+/// The printed report: header, metrics as tested and at full size, velocity check, warnings.
+fn table(r: &AccelReport, limit: Option<f64>) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "caskdrop accel: {}", r.source);
+    let _ = writeln!(
+        s,
+        "  {} samples at {:.1} Hz; filter: {}",
+        r.n_samples, r.sample_rate_hz, r.filter
+    );
+    let _ = writeln!(s, "  scale: {}", r.scale_rule);
+    let _ = writeln!(s, "  filter at full size: {}", r.filter_full_size);
+    let _ = writeln!(
+        s,
+        "  duration: from the 10 %-50 % edge lines extrapolated to zero; crush: double integral \
+         from {}; gravity {}",
+        if r.impact_speed_mps.is_some() {
+            "the impact speed"
+        } else {
+            "v0 = dv (at rest at the end)"
+        },
+        if r.gravity_subtracted {
+            "subtracted"
+        } else {
+            "not subtracted"
+        }
+    );
+    if let (Some(h), Some(v)) = (r.drop_height_m, r.impact_speed_mps) {
+        let _ = writeln!(
+            s,
+            "  drop height {h:.3} m: impact speed sqrt(2 g h) = {v:.3} m/s"
+        );
+    }
+    let _ = writeln!(s, "\nAs tested (scale s = {}):", r.scale);
+    s.push_str(&metrics_table(r, false, limit));
+    let _ = writeln!(
+        s,
+        "\nFull size (acceleration x s, time / s, crush / s; s = {}):",
+        r.scale
+    );
+    s.push_str(&metrics_table(r, true, limit));
+    if let Some(l) = limit {
+        let _ = writeln!(s, "  design limit {:.2} g (full size)", l / G0);
+    }
+    if r.impact_speed_mps.is_some() {
+        s.push_str("\nVelocity check (dv against the impact speed):\n");
+        s.push_str("  channel       v_i [m/s]  dv [m/s]   dv/v_i  rebound [m/s]  restitution\n");
+        for c in r.channels.iter().chain(r.cg_fit.iter()) {
+            if let Some(v) = c.velocity_check {
+                let _ = writeln!(
+                    s,
+                    "  {:<12} {:>10.3} {:>9.3} {:>8.3} {:>14.3} {:>12.3}",
+                    c.name, v.impact_speed, v.delta_v, v.ratio, v.rebound_speed, v.restitution
+                );
+            }
+        }
+    }
+    if let Some(rms) = r.cg_fit_rms_residual {
+        let _ = writeln!(
+            s,
+            "\nCG fit a = a_cg + alpha x: rms residual {:.3} g",
+            rms / G0
+        );
+    }
+    if !r.warnings.is_empty() {
+        s.push_str("\nWarnings:\n");
+        for w in &r.warnings {
+            let _ = writeln!(s, "  - {w}");
+        }
+    }
+    s
+}
+
+/// Min/max decimation to at most about `PLOT_POINTS` points, keeping every bucket's extremes.
+fn decimate(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    let n = t.len().min(y.len());
+    let bucket = (2 * n).div_ceil(PLOT_POINTS).max(1);
+    if bucket <= 1 {
+        return t.iter().copied().zip(y.iter().copied()).collect();
+    }
+    let mut out = Vec::with_capacity(PLOT_POINTS + 2);
+    for start in (0..n).step_by(bucket) {
+        let end = (start + bucket).min(n);
+        let (mut imin, mut imax) = (start, start);
+        for i in start..end {
+            if y[i] < y[imin] {
+                imin = i;
+            }
+            if y[i] > y[imax] {
+                imax = i;
+            }
+        }
+        let (a, b) = if imin <= imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
+        out.push((t[a], y[a]));
+        if b != a {
+            out.push((t[b], y[b]));
+        }
+    }
+    out
+}
+
+/// Overlay of the filtered channels, full size, deceleration in g against time in ms.
+fn svg(r: &AccelReport, filtered: &Accelerogram, limit: Option<f64>) -> Result<String> {
+    let s = r.scale;
+    let t_ms: Vec<f64> = filtered.time.iter().map(|t| t / s * 1e3).collect();
+    let mut plot = LinePlot::new(
+        format!(
+            "{}: full size (s = {}), {}",
+            r.source,
+            s,
+            r.filter.split(" (").next().unwrap_or("")
+        ),
+        "time, full size [ms]",
+        "deceleration, full size [g]",
+    );
+    for (c, rep) in filtered
+        .channels
+        .iter()
+        .zip(r.channels.iter().chain(r.cg_fit.iter()))
+    {
+        let pol = rep.as_tested.map_or(1.0, |m| m.polarity);
+        let y: Vec<f64> = c.accel.iter().map(|a| pol * a * s / G0).collect();
+        let series = Series::new(c.name.clone(), decimate(&t_ms, &y));
+        plot = plot.with_series(if c.name == "CG (fit)" {
+            series.dashed()
+        } else {
+            series
+        });
+    }
+    if let Some(l) = limit {
+        plot = plot.with_limit(format!("limit {:.1} g", l / G0), l / G0);
+    }
+    Ok(plot.to_svg()?)
+}
