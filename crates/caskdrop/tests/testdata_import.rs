@@ -55,7 +55,7 @@ fn header_units_and_positions_are_converted_to_si() {
 #[test]
 fn flags_give_units_to_a_headerless_file_and_positions_override() {
     let text: String = (0..10)
-        .map(|i| format!("{},{}\n", i as f64 * 1e-3, 2.0))
+        .map(|i| format!("{},{}\n", i as f64 * 1e-3, 2.0 + (i % 3) as f64))
         .collect();
     let o = ImportOptions {
         time_unit: Some("s".into()),
