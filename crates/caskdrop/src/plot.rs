@@ -87,9 +87,9 @@ pub struct LimitLine {
 pub struct LinePlot {
     /// title
     pub title: String,
-    /// abscissa label with unit, e.g. "time [ms]"
+    /// abscissa label with unit, e.g. `time [ms]`
     pub x_label: String,
-    /// ordinate label with unit, e.g. "deceleration [g]"
+    /// ordinate label with unit, e.g. `deceleration [g]`
     pub y_label: String,
     /// curves
     pub series: Vec<Series>,
