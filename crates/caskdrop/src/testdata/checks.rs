@@ -15,7 +15,7 @@ pub const JITTER_TOLERANCE: f64 = 0.01;
 /// Consecutive samples at the largest |value| that flag a flat top (saturation).
 pub const SATURATION_MIN_RUN: usize = 5;
 
-/// Median of the steps t[i+1] - t[i] (NaN for fewer than two stamps).
+/// Median of the steps `t[i+1] - t[i]` (NaN for fewer than two stamps).
 pub fn median_step(t: &[f64]) -> f64 {
     let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     if d.is_empty() {

@@ -99,10 +99,10 @@ impl Cfc {
 }
 
 /// One second-order section, direct form I:
-/// y[n] = b0 x[n] + b1 x[n-1] + b2 x[n-2] - a1 y[n-1] - a2 y[n-2].
+/// `y[n] = b0 x[n] + b1 x[n-1] + b2 x[n-2] - a1 y[n-1] - a2 y[n-2]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Biquad {
-    /// feed-forward coefficient of x[n]
+    /// feed-forward coefficient of `x[n]`
     pub b0: f64,
     /// feed-forward coefficient of x[n-1]
     pub b1: f64,
@@ -135,7 +135,7 @@ impl Biquad {
 /// w_d = 2 pi CFC 2.0775, w_a = sin(w_d T/2)/cos(w_d T/2),
 /// a0 = w_a^2/(1 + sqrt2 w_a + w_a^2), a1 = 2 a0, a2 = a0,
 /// b1 = -2(w_a^2 - 1)/(1 + sqrt2 w_a + w_a^2), b2 = (-1 + sqrt2 w_a - w_a^2)/(1 + sqrt2 w_a + w_a^2),
-/// for Y[t] = a0 X[t] + a1 X[t-1] + a2 X[t-2] + b1 Y[t-1] + b2 Y[t-2].
+/// for `Y[t] = a0 X[t] + a1 X[t-1] + a2 X[t-2] + b1 Y[t-1] + b2 Y[t-2]`.
 /// Returned in [`Biquad`]'s sign convention (its a1 = -b1_J211, a2 = -b2_J211).
 pub fn cfc_biquad(cfc_hz: f64, dt: f64) -> Biquad {
     let wd = 2.0 * PI * cfc_hz * CFC_DESIGN_RATIO;

@@ -43,7 +43,7 @@ pub struct Accelerogram {
 }
 
 impl Accelerogram {
-    /// Sampling rate f_s = 1 / median(t[i+1] - t[i]), Hz.
+    /// Sampling rate f_s = 1 / `median(t[i+1] - t[i])`, Hz.
     pub fn sample_rate_hz(&self) -> f64 {
         1.0 / crate::testdata::checks::median_step(&self.time)
     }
