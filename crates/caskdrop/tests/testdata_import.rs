@@ -238,6 +238,9 @@ fn nan_text_and_wrong_field_count_are_errors_with_line_column_and_value() {
         expect_err(&few),
         TestDataError::TooFewSamples { found: 3, .. }
     ));
+    // Non-ASCII comments are skipped, not sliced mid-character.
+    let utf = format!("# été — chute\n{}", csv(20, clean_row));
+    assert!(parse_csv(&utf, "u.csv", &ImportOptions::default()).is_ok());
     let pos = "# positions: A1=sixty in\ntime [s], A1 [g]\n";
     assert!(matches!(
         expect_err(pos),

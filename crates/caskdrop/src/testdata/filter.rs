@@ -1,7 +1,10 @@
 //! Zero-phase low-pass filters for accelerograms: the SAE J211/1 channel frequency classes
 //! (CFC 60, 180, 600, 1000) and a general Butterworth of chosen order and cutoff.
 //!
-//! Both are cascades of second-order sections run forward then backward over the record
+//! Sources: SAE J211/1 (March 1995) Appendix C for the CFC coefficient formulas (the standard's
+//! text was not available here; the formulas agree with several independent public
+//! implementations, and with the two-pass -3 dB point at F_N = CFC / 0.6 stated e.g. in Altair's
+//! `saefilt95` notes). Both are cascades of second-order sections run forward then backward over the record
 //! (`filtfilt`), so the overall response is |H(e^{jwT})|^2 with zero phase.
 //!
 //! **Initial conditions.** Before filtering, the record is extended at each end by an odd
@@ -13,7 +16,8 @@
 //! the section's DC gain). The padding is removed after the backward pass.
 //!
 //! **Sampling rule.** CFC filters require a sampling rate of at least 10 x CFC (the
-//! usual J211 data-acquisition recommendation; it also keeps the design frequency 2.0775 CFC
+//! usual J211 data-acquisition recommendation, also the rule stated for Altair's J211/1-1995
+//! `saefilt95`; it also keeps the design frequency 2.0775 CFC
 //! below 0.42 x Nyquist, far from the tan() singularity of the bilinear prewarp at Nyquist).
 //! Butterworth filters require at least 4 x the cutoff (cutoff at most half Nyquist, where the
 //! bilinear frequency warping is still under 27 %). Violations are errors, not warnings.

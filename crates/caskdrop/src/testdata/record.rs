@@ -222,8 +222,12 @@ pub fn parse_csv(
         }
         if let Some(comment) = s.strip_prefix('#') {
             let c = comment.trim();
-            if c.len() >= 10 && c[..10].eq_ignore_ascii_case("positions:") {
-                positions.extend(parse_positions(&c[10..], file, line)?);
+            if let Some(body) = c
+                .get(..10)
+                .filter(|h| h.eq_ignore_ascii_case("positions:"))
+                .and_then(|_| c.get(10..))
+            {
+                positions.extend(parse_positions(body, file, line)?);
             }
             continue;
         }
