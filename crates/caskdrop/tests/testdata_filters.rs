@@ -86,11 +86,13 @@ fn cfc_magnitude_lies_in_the_j211_corridor() {
             let upper = 0.5 - 9.0 * octaves;
             assert!(g <= upper, "{c:?} at {f} Hz: {g} dB above {upper} dB");
         }
+        // Stop band: the floor (-30 / -40 dB) must be reached by 9 CFC (5.4 F_N, below the
+        // 10 CFC Nyquist frequency of this sampling).
         let floor = if cfc < 500.0 { -30.0 } else { -40.0 };
-        let g_stop = FilterSpec::Cfc(c).response(8.0 * c.f_n(), rate);
+        let g_stop = measured_gain_db(spec, 9.0 * cfc, rate);
         assert!(
-            20.0 * g_stop.log10() <= floor,
-            "{c:?}: stop band above {floor} dB"
+            g_stop <= floor,
+            "{c:?}: stop band {g_stop} dB above {floor} dB"
         );
     }
 }
