@@ -104,9 +104,7 @@ impl Quantity {
             Quantity::Mass => "a mass, e.g. \"282000 lb\", \"127 t\", \"1500 kg\"",
             Quantity::Pressure => "a pressure, e.g. \"2500 psi\", \"17.2 MPa\", \"2 ksi\"",
             Quantity::Force => "a force, e.g. \"1e6 lbf\", \"4.5 MN\", \"200 kip\"",
-            Quantity::Inertia => {
-                "a mass moment of inertia, e.g. \"1.443e9 lb in^2\", \"4.2e5 kg m^2\""
-            }
+            Quantity::Inertia => "a mass moment of inertia, e.g. \"1.443e9 lb in^2\", \"4.2e5 kg m^2\"",
             Quantity::Stiffness => "a stiffness, e.g. \"5e7 lbf/in\", \"9e9 N/m\", \"2 MN/mm\"",
             Quantity::Velocity => "a velocity, e.g. \"13.3 m/s\", \"44 ft/s\"",
             Quantity::Acceleration => "an acceleration, e.g. \"60 g\", \"9.81 m/s^2\"",
@@ -520,7 +518,10 @@ mod tests {
             1.443e9 * POUND_MASS * INCH * INCH,
             max_relative = 1e-12
         );
-        assert_relative_eq!(parse_quantity("2 kg m^2", Quantity::Inertia).unwrap(), 2.0);
+        assert_relative_eq!(
+            parse_quantity("2 kg m^2", Quantity::Inertia).unwrap(),
+            2.0
+        );
         assert_relative_eq!(
             parse_quantity("1 lbf/in", Quantity::Stiffness).unwrap(),
             POUND_FORCE / INCH,
@@ -530,14 +531,8 @@ mod tests {
             parse_quantity("9.80665 m/s^2", Quantity::Acceleration).unwrap(),
             G0
         );
-        assert_relative_eq!(
-            parse_quantity("60 g", Quantity::Acceleration).unwrap(),
-            60.0 * G0
-        );
-        assert_relative_eq!(
-            parse_quantity("0.01 s/m", Quantity::InverseVelocity).unwrap(),
-            0.01
-        );
+        assert_relative_eq!(parse_quantity("60 g", Quantity::Acceleration).unwrap(), 60.0 * G0);
+        assert_relative_eq!(parse_quantity("0.01 s/m", Quantity::InverseVelocity).unwrap(), 0.01);
         assert_relative_eq!(parse_quantity("40 ms", Quantity::Time).unwrap(), 0.04);
     }
 
@@ -547,10 +542,7 @@ mod tests {
             parse_quantity("90 deg", Quantity::Angle).unwrap(),
             std::f64::consts::FRAC_PI_2
         );
-        assert_relative_eq!(
-            parse_quantity("-29 C", Quantity::Temperature).unwrap(),
-            244.15
-        );
+        assert_relative_eq!(parse_quantity("-29 C", Quantity::Temperature).unwrap(), 244.15);
         assert_relative_eq!(
             parse_quantity("100 F", Quantity::Temperature).unwrap(),
             310.927_777_8,
