@@ -10,6 +10,8 @@ use caskdrop::units::UnitSystem;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 
+mod accel;
+
 #[derive(Parser)]
 #[command(
     name = "caskdrop",
@@ -48,6 +50,8 @@ enum Which {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
+    Accel(accel::AccelArgs),
     /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
     /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
     Check {
@@ -108,6 +112,7 @@ fn write(path: &Path, text: &str) -> Result<()> {
 fn run(cli: Cli) -> Result<()> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
+        Command::Accel(a) => accel::run(&a)?,
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {
