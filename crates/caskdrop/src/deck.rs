@@ -679,6 +679,7 @@ fn coupon(ctx: &Ctx, c: &S, field: &str) -> Result<PressureLaw, DeckError> {
 fn limiter(
     ctx: &Ctx,
     r: &RawLimiter,
+    at_offset: usize,
     end: End,
     names: &[String],
     materials: &[Material],
@@ -704,7 +705,7 @@ fn limiter(
         Quantity::Stiffness,
         &f("unloading_stiffness"),
     )?;
-    let env_raw = r.envelope.as_ref().ok_or_else(|| ctx.err(0, &f("envelope"), None, "missing; expected the envelope profile, e.g. envelope = [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"))?;
+    let env_raw = r.envelope.as_ref().ok_or_else(|| ctx.err(at_offset, &f("envelope"), None, "missing; expected the envelope profile, e.g. envelope = [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"))?;
     let envelope = solid(ctx, env_raw, &f("envelope"), 1.0)?;
     let (s0, s1) = envelope.s_range();
     let centroid_s = match &r.centroid {
@@ -776,7 +777,7 @@ fn limiter(
         }),
         None => None,
     };
-    let zones = zones(ctx, r, names, materials, &envelope, &core, at)?;
+    let zones = zones(ctx, r, at_offset, names, materials, &envelope, &core, at)?;
     Ok(Limiter {
         end,
         mass,
@@ -791,9 +792,11 @@ fn limiter(
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn zones(
     ctx: &Ctx,
     r: &RawLimiter,
+    at_offset: usize,
     names: &[String],
     materials: &[Material],
     envelope: &SolidOfRevolution,
@@ -947,7 +950,7 @@ fn zones(
                 if envelope.contains(s, rr) && !core.contains(s, rr) && map.zone_at(s, rr).is_none()
                 {
                     return Err(ctx.err(
-                        0,
+                        at_offset,
                         &format!("{at}.zones"),
                         None,
                         format!("the honeycomb at s = {s:.4} m, r = {rr:.4} m belongs to no zone; add a region or mark one zone rest = true"),
