@@ -329,9 +329,11 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
 
     let lims = &raw.limiters;
     let top_raw = lims.top.get_ref();
+    let top_at = lims.top.span().start;
     let top = limiter(
         ctx,
         top_raw,
+        top_at,
         End::Top,
         &names,
         &materials,
@@ -352,6 +354,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             limiter(
                 ctx,
                 top_raw,
+                top_at,
                 End::Bottom,
                 &names,
                 &materials,
@@ -362,6 +365,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         None => limiter(
             ctx,
             bottom_raw,
+            lims.bottom.span().start,
             End::Bottom,
             &names,
             &materials,
@@ -688,8 +692,14 @@ fn limiter(
 ) -> Result<Limiter, DeckError> {
     let f = |n: &str| format!("{at}.{n}");
     let need = |o: Option<&S>, n: &str, eg: &str| -> Result<S, DeckError> {
-        o.cloned()
-            .ok_or_else(|| ctx.err(0, &f(n), None, format!("missing; expected e.g. {n} = {eg}")))
+        o.cloned().ok_or_else(|| {
+            ctx.err(
+                at_offset,
+                &f(n),
+                None,
+                format!("missing; expected e.g. {n} = {eg}"),
+            )
+        })
     };
     let mass = ctx.pos(
         &need(r.mass.as_ref(), "mass", "\"15000 lb\"")?,
