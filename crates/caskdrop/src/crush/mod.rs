@@ -21,10 +21,14 @@
 //! would reach the target (bottoming): the curve ends there and says so.
 
 use crate::geometry::{
-    interpenetration, Orientation, Resolution, RigidCore, SolidOfRevolution, ZoneMap,
+    interpenetration, Interpenetration, Orientation, Resolution, RigidCore, SolidOfRevolution,
+    ZoneMap,
 };
 use crate::material::Material;
+
+pub mod table;
 use serde::Serialize;
+pub use table::CrushTable;
 
 /// The interface that takes a crush increment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -147,14 +151,27 @@ pub fn drop_angle(theta_deg: f64) -> Result<f64, CrushError> {
     }
 }
 
-impl CrushCurve {
-    /// Compute the static F-d curve of `geom` at own angle `theta` (rad), paper section 4.
+/// The interpenetration areas of one limiter at one angle on the crush grid of its F-d curve
+/// (the geometric, strength-independent part of the model, cached per geometry and angle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveAreas {
+    /// own angle (rad)
+    pub theta: f64,
+    /// available crush T(theta) (m)
+    pub available: f64,
+    /// crush increments
+    pub steps: usize,
+    /// areas of both interfaces on d_k = k T / steps
+    pub areas: Interpenetration,
+}
+
+impl CurveAreas {
+    /// Interpenetration areas of `geom` at own angle `theta` (rad) on the F-d grid.
     pub fn compute(
         geom: &LimiterGeometry,
-        materials: &[Material],
         theta: f64,
         settings: CrushSettings,
-    ) -> Result<CrushCurve, CrushError> {
+    ) -> Result<CurveAreas, CrushError> {
         let res = settings.resolution;
         if settings.steps < 2 || res.strips < 4 || res.nodes_v < 4 {
             return Err(CrushError::Settings {
@@ -162,15 +179,6 @@ impl CrushCurve {
                 strips: res.strips,
                 nodes: res.nodes_v,
             });
-        }
-        for z in &geom.zones.zones {
-            if z.material >= materials.len() {
-                return Err(CrushError::MissingMaterial {
-                    zone: z.name.clone(),
-                    index: z.material,
-                    count: materials.len(),
-                });
-            }
         }
         let o = Orientation::new(theta);
         let available = geom.envelope.support(o) - geom.core.support(o);
@@ -182,7 +190,7 @@ impl CrushCurve {
         }
         let n = settings.steps;
         let delta = available / n as f64;
-        let ip = interpenetration(
+        let areas = interpenetration(
             &geom.envelope,
             &geom.core,
             &geom.zones,
@@ -191,7 +199,47 @@ impl CrushCurve {
             n + 1,
             res,
         );
-        let zones = &geom.zones.zones;
+        Ok(CurveAreas {
+            theta,
+            available,
+            steps: n,
+            areas,
+        })
+    }
+}
+
+impl CrushCurve {
+    /// Compute the static F-d curve of `geom` at own angle `theta` (rad), paper section 4.
+    pub fn compute(
+        geom: &LimiterGeometry,
+        materials: &[Material],
+        theta: f64,
+        settings: CrushSettings,
+    ) -> Result<CrushCurve, CrushError> {
+        let areas = CurveAreas::compute(geom, theta, settings)?;
+        CrushCurve::from_areas(&areas, &geom.zones, materials)
+    }
+
+    /// The F-d curve from cached areas, with the zones' crush strengths as given in `zones`
+    /// (which must be the zones the areas were computed with, strengths aside): the inequality
+    /// test p1 A1 vs p2 A2 at every increment.
+    pub fn from_areas(
+        areas: &CurveAreas,
+        zones_map: &ZoneMap,
+        materials: &[Material],
+    ) -> Result<CrushCurve, CrushError> {
+        for z in &zones_map.zones {
+            if z.material >= materials.len() {
+                return Err(CrushError::MissingMaterial {
+                    zone: z.name.clone(),
+                    index: z.material,
+                    count: materials.len(),
+                });
+            }
+        }
+        let (theta, available, n, ip) = (areas.theta, areas.available, areas.steps, &areas.areas);
+        let delta = available / n as f64;
+        let zones = &zones_map.zones;
         let nz = zones.len();
         let laws: Vec<&Material> = zones.iter().map(|z| &materials[z.material]).collect();
         let zone_forces = |areas: &[Vec<f64>], k: usize, eps: f64| -> Vec<f64> {

@@ -1,0 +1,207 @@
+//! F-d curves tabulated over the drop angle, and the [`LimiterModel`] the dynamics integrates:
+//! static force, crush split, footprint centroid and dynamic multiplier interpolated linearly in
+//! theta between neighbouring curves, support and available crush exact from the geometry.
+
+use super::{CrushCurve, CrushError, CrushSettings, CurveAreas};
+use crate::dynamics::LimiterModel;
+use crate::geometry::{Orientation, SolidOfRevolution};
+use crate::material::DynamicLaw;
+use crate::package::{End, Package};
+use rayon::prelude::*;
+
+/// Interpenetration areas of one limiter geometry at a uniform grid of own angles (the costly,
+/// strength-independent part), computed once per geometry in parallel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AreaTable {
+    /// own angles (rad), uniform, increasing
+    pub thetas: Vec<f64>,
+    /// areas at each angle
+    pub areas: Vec<CurveAreas>,
+}
+
+impl AreaTable {
+    /// Areas of limiter `end` of `p` at own angles from `lo` to `hi` (rad) with step at most
+    /// `step` (rad).
+    pub fn build(
+        p: &Package,
+        end: End,
+        lo: f64,
+        hi: f64,
+        step: f64,
+        settings: CrushSettings,
+    ) -> Result<AreaTable, CrushError> {
+        let n = (((hi - lo) / step).ceil() as usize).max(1);
+        let thetas: Vec<f64> = (0..=n)
+            .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+            .collect();
+        let geom = &p.limiter(end).geometry;
+        let areas = thetas
+            .par_iter()
+            .map(|&th| CurveAreas::compute(geom, th, settings))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(AreaTable { thetas, areas })
+    }
+}
+
+/// One limiter's static F-d curves over own angle, as the dynamics sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrushTable {
+    /// which end
+    pub end: End,
+    /// own angles (rad), uniform, increasing
+    pub thetas: Vec<f64>,
+    /// the curve at each angle
+    pub curves: Vec<CrushCurve>,
+    envelope: SolidOfRevolution,
+    core_support: Vec<(f64, f64)>,
+    cg_s: f64,
+    zone_dynamic: Vec<DynamicLaw>,
+    unloading_stiffness: f64,
+}
+
+impl CrushTable {
+    /// Curves of limiter `end` of `p` from cached areas, with the package's current zone crush
+    /// strengths (so tolerance cases reuse the areas).
+    pub fn from_areas(p: &Package, end: End, areas: &AreaTable) -> Result<CrushTable, CrushError> {
+        let lim = p.limiter(end);
+        let curves = areas
+            .areas
+            .iter()
+            .map(|a| CrushCurve::from_areas(a, &lim.geometry.zones, &p.materials))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(CrushTable {
+            end,
+            thetas: areas.thetas.clone(),
+            curves,
+            envelope: lim.geometry.envelope.clone(),
+            core_support: lim
+                .geometry
+                .core
+                .parts
+                .iter()
+                .flat_map(|q| q.profile.iter().copied())
+                .collect(),
+            cg_s: p.cg_in(end),
+            zone_dynamic: lim
+                .geometry
+                .zones
+                .zones
+                .iter()
+                .map(|z| p.materials[z.material].dynamic.clone())
+                .collect(),
+            unloading_stiffness: lim.unloading_stiffness,
+        })
+    }
+
+    /// Build areas and curves in one go.
+    pub fn build(
+        p: &Package,
+        end: End,
+        lo: f64,
+        hi: f64,
+        step: f64,
+        settings: CrushSettings,
+    ) -> Result<CrushTable, CrushError> {
+        let areas = AreaTable::build(p, end, lo, hi, step, settings)?;
+        CrushTable::from_areas(p, end, &areas)
+    }
+
+    /// Bracketing curves and weight for own angle theta (clamped to the table).
+    fn bracket(&self, theta: f64) -> (usize, usize, f64) {
+        let n = self.thetas.len();
+        if n == 1 || theta <= self.thetas[0] {
+            return (0, 0, 0.0);
+        }
+        if theta >= self.thetas[n - 1] {
+            return (n - 1, n - 1, 0.0);
+        }
+        let h = (self.thetas[n - 1] - self.thetas[0]) / (n - 1) as f64;
+        let i = (((theta - self.thetas[0]) / h).floor() as usize).min(n - 2);
+        let w = ((theta - self.thetas[i]) / h).clamp(0.0, 1.0);
+        (i, i + 1, w)
+    }
+
+    fn lerp(&self, theta: f64, f: impl Fn(&CrushCurve) -> f64) -> f64 {
+        let (i, j, w) = self.bracket(theta);
+        if w == 0.0 {
+            f(&self.curves[i])
+        } else {
+            (1.0 - w) * f(&self.curves[i]) + w * f(&self.curves[j])
+        }
+    }
+
+    /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex.
+    pub fn support_slope_exact(&self, theta: f64) -> f64 {
+        let o = Orientation::new(theta);
+        let ((s, r), _) = self.envelope.support_points(o, 0.0);
+        (s - self.cg_s) * o.cos - r * o.sin
+    }
+
+    /// Range of own angles covered (rad).
+    pub fn range(&self) -> (f64, f64) {
+        (self.thetas[0], self.thetas[self.thetas.len() - 1])
+    }
+}
+
+impl LimiterModel for CrushTable {
+    /// support = max over the envelope of (s - s_cg) sin(theta) + r cos(theta)
+    fn support_depth(&self, theta: f64) -> f64 {
+        let o = Orientation::new(theta);
+        self.envelope.support(o) - self.cg_s * o.sin
+    }
+
+    fn contact_arm(&self, theta: f64, crush: f64) -> f64 {
+        let u = self.lerp(theta, |c| c.interp(&c.centroid_u, crush));
+        u - self.cg_s * theta.cos()
+    }
+
+    fn static_force(&self, theta: f64, crush: f64) -> f64 {
+        if crush <= 0.0 {
+            return 0.0;
+        }
+        self.lerp(theta, |c| c.force_at(crush))
+    }
+
+    fn crush_split(&self, theta: f64, crush: f64) -> (f64, f64) {
+        let e = self.lerp(theta, |c| c.interp(&c.d_ext, crush));
+        let crush = crush.max(0.0);
+        (e.min(crush), (crush - e).max(0.0))
+    }
+
+    fn available_crush(&self, theta: f64) -> f64 {
+        let o = Orientation::new(theta);
+        let core = self
+            .core_support
+            .iter()
+            .map(|&(s, r)| o.depth(s, r))
+            .fold(f64::NEG_INFINITY, f64::max);
+        self.envelope.support(o) - core
+    }
+
+    /// z = sum_z F_z z_z(v) / sum_z F_z, the zones' dynamic multipliers weighted by the force each
+    /// zone carries at this crush (z = a + b v per material, paper section 6).
+    fn dynamic_factor(&self, theta: f64, crush: f64, v: f64) -> f64 {
+        let (i, j, w) = self.bracket(theta);
+        let c = if w < 0.5 {
+            &self.curves[i]
+        } else {
+            &self.curves[j]
+        };
+        let mut num = 0.0;
+        let mut den = 0.0;
+        for (zf, law) in c.zone_force.iter().zip(&self.zone_dynamic) {
+            let f = c.interp(zf, crush.max(c.available / c.d.len() as f64));
+            num += f * law.z(v);
+            den += f;
+        }
+        if den > 0.0 {
+            num / den
+        } else {
+            self.zone_dynamic.first().map_or(1.0, |l| l.z(v))
+        }
+    }
+
+    fn unloading_stiffness(&self) -> f64 {
+        self.unloading_stiffness
+    }
+}
