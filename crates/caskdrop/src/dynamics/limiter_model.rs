@@ -20,6 +20,17 @@ pub trait LimiterModel: Send + Sync {
     /// of x sin(theta) + r cos(theta), x measured outward along the axis from the CG).
     fn support_depth(&self, theta: f64) -> f64;
 
+    /// Derivative d(support_depth)/d(theta) (m/rad): the horizontal offset of the lowest point
+    /// from the CG, positive towards this limiter's end. It sets the approach rate
+    /// d(crush)/dt = support_slope(theta) d(theta)/dt - d(Y_cg)/dt.
+    ///
+    /// The default is a central difference with step 1e-6 rad; override it when the geometry
+    /// knows the support point.
+    fn support_slope(&self, theta: f64) -> f64 {
+        let h = 1e-6;
+        (self.support_depth(theta + h) - self.support_depth(theta - h)) / (2.0 * h)
+    }
+
     /// Horizontal distance from the CG to the centre of the contact footprint, measured along the
     /// horizontal projection of the axis, positive towards this limiter's end, at own angle
     /// `theta` and total crush `crush` (the moment arm of the contact force about the CG).

@@ -1,0 +1,197 @@
+//! Inputs of a drop simulation: the rigid package, the drop case, and the errors.
+
+use serde::{Deserialize, Serialize};
+
+use super::multiplier::MultiplierError;
+use super::ode::OdeError;
+
+/// The package as a planar rigid body (paper section 6: mass M and moment of inertia I).
+///
+/// Body frame: x along the package axis from the CG, positive towards the top end.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RigidPackage {
+    /// total mass M (kg)
+    pub mass: f64,
+    /// transverse mass moment of inertia about the CG, I_cg (kg m^2)
+    pub inertia_cg: f64,
+    /// axial position of the top end (m, > 0), where its end acceleration is reported
+    pub top_end_x: f64,
+    /// axial position of the bottom end (m, < 0), where its end acceleration is reported
+    pub bottom_end_x: f64,
+}
+
+/// Friction at the target (planar model).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Friction {
+    /// frictionless target
+    #[default]
+    None,
+    /// no-slip pivot at the primary limiter's first contact point (paper section 6: "the pivot
+    /// point does not slide"), held while the primary limiter carries load
+    Stick,
+    /// Coulomb friction with coefficient mu: |T| <= mu N, opposing slip
+    Coulomb(f64),
+}
+
+/// Which slapdown model to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// the paper's three-step model (section 6)
+    #[default]
+    Paper,
+    /// the general planar rigid-body model (3 degrees of freedom)
+    Planar,
+}
+
+/// One drop: orientation, height, friction, model and tolerances.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DropCase {
+    /// angle of the package axis with the target (rad), positive when the top (+x) end is the
+    /// lower one; -pi/2 ..= pi/2
+    pub theta: f64,
+    /// drop height of the lowest point above the target (m); impact speed V0 = sqrt(2 g h)
+    pub height: f64,
+    /// CG-over-corner angle (rad, > 0): |theta| >= it gives a single impact on the lower limiter
+    pub cg_over_corner: f64,
+    /// friction at the target (planar model only)
+    pub friction: Friction,
+    /// slapdown model
+    pub model: Model,
+    /// relative tolerance of the integrator
+    pub rtol: f64,
+    /// gravity during the event (true: g0 = 9.80665 m/s^2; false: g = 0, for closed-form checks;
+    /// the impact speed is still sqrt(2 g0 h))
+    pub gravity: bool,
+    /// longest simulated time after first contact (s)
+    pub t_max: f64,
+}
+
+impl DropCase {
+    /// A 9 m style drop at `theta` from `height` with defaults: CG-over-corner 67.5 deg, no
+    /// friction, paper model, rtol 1e-8, gravity on, t_max 2 s.
+    pub fn new(theta: f64, height: f64) -> Self {
+        DropCase {
+            theta,
+            height,
+            cg_over_corner: 67.5f64.to_radians(),
+            friction: Friction::None,
+            model: Model::Paper,
+            rtol: 1e-8,
+            gravity: true,
+            t_max: 2.0,
+        }
+    }
+
+    /// Gravity during the event (m/s^2): G0 or 0.
+    pub fn g(&self) -> f64 {
+        if self.gravity {
+            crate::units::G0
+        } else {
+            0.0
+        }
+    }
+
+    /// Impact speed V0 = sqrt(2 g0 h) (m/s).
+    pub fn impact_speed(&self) -> f64 {
+        (2.0 * crate::units::G0 * self.height).sqrt()
+    }
+}
+
+/// Why a drop could not be simulated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// An input number is out of range or not finite.
+    #[error("invalid input: {name} = {value} (must be {must})")]
+    Invalid {
+        /// which input
+        name: &'static str,
+        /// its value
+        value: f64,
+        /// the requirement
+        must: &'static str,
+    },
+    /// The dynamic multiplier is invalid.
+    #[error(transparent)]
+    Multiplier(#[from] MultiplierError),
+    /// The integrator failed.
+    #[error(transparent)]
+    Ode(#[from] OdeError),
+    /// A limiter model returned a non-finite value.
+    #[error("limiter model returned a non-finite {0}")]
+    NonFiniteModel(&'static str),
+    /// Too many phase changes (chattering contact).
+    #[error("more than {0} contact phase changes; the contact chatters")]
+    TooManyPhases(usize),
+}
+
+pub(crate) fn check(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    must: &'static str,
+) -> Result<(), DynamicsError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(DynamicsError::Invalid { name, value, must })
+    }
+}
+
+impl RigidPackage {
+    /// Validate: mass and inertia positive and finite, top end x > 0 > bottom end x.
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        check("mass", self.mass, self.mass > 0.0, "positive")?;
+        check(
+            "inertia_cg",
+            self.inertia_cg,
+            self.inertia_cg > 0.0,
+            "positive",
+        )?;
+        check(
+            "top_end_x",
+            self.top_end_x,
+            self.top_end_x > 0.0,
+            "positive",
+        )?;
+        check(
+            "bottom_end_x",
+            self.bottom_end_x,
+            self.bottom_end_x < 0.0,
+            "negative",
+        )
+    }
+}
+
+impl DropCase {
+    /// Validate: height > 0, |theta| <= pi/2, 0 < cg_over_corner <= pi/2, 0 < rtol < 1e-2,
+    /// t_max > 0, Coulomb mu >= 0.
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        use std::f64::consts::FRAC_PI_2;
+        check("height", self.height, self.height > 0.0, "positive")?;
+        check(
+            "theta",
+            self.theta,
+            self.theta.abs() <= FRAC_PI_2 + 1e-12,
+            "within [-pi/2, pi/2]",
+        )?;
+        check(
+            "cg_over_corner",
+            self.cg_over_corner,
+            self.cg_over_corner > 0.0 && self.cg_over_corner <= FRAC_PI_2 + 1e-12,
+            "within (0, pi/2]",
+        )?;
+        check(
+            "rtol",
+            self.rtol,
+            self.rtol > 0.0 && self.rtol < 1e-2,
+            "within (0, 1e-2)",
+        )?;
+        check("t_max", self.t_max, self.t_max > 0.0, "positive")?;
+        if let Friction::Coulomb(mu) = self.friction {
+            check("friction mu", mu, mu >= 0.0, "non-negative")?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,466 @@
+//! Closed-form checks of the drop dynamics (paper section 6) with test-double limiters.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use caskdrop::dynamics::{
+    paper_slapdown, planar_drop, simulate, single_impact, DropCase, DynamicMultiplier,
+    DynamicsError, EndReason, Friction, Limiter, LimiterModel, Model, Response, RigidPackage,
+    Striker,
+};
+use caskdrop::units::G0;
+
+/// Static force law of a test double.
+#[derive(Clone, Copy)]
+enum Law {
+    /// f = F for d > 0
+    Constant(f64),
+    /// f = k d
+    Spring(f64),
+}
+
+/// A limiter whose lowest point is a fixed body point at axial distance `l` and radius `r`:
+/// support_depth = l sin th + r cos th, contact arm = its derivative l cos th - r sin th.
+struct PointLimiter {
+    l: f64,
+    r: f64,
+    law: Law,
+    k_u: f64,
+    avail: f64,
+    z: DynamicMultiplier,
+}
+
+impl PointLimiter {
+    fn new(l: f64, r: f64, law: Law, k_u: f64) -> Self {
+        PointLimiter {
+            l,
+            r,
+            law,
+            k_u,
+            avail: 10.0,
+            z: DynamicMultiplier::Constant(1.0),
+        }
+    }
+}
+
+impl LimiterModel for PointLimiter {
+    fn support_depth(&self, th: f64) -> f64 {
+        self.l * th.sin() + self.r * th.cos()
+    }
+    fn support_slope(&self, th: f64) -> f64 {
+        self.l * th.cos() - self.r * th.sin()
+    }
+    fn contact_arm(&self, th: f64, _d: f64) -> f64 {
+        self.l * th.cos() - self.r * th.sin()
+    }
+    fn static_force(&self, _th: f64, d: f64) -> f64 {
+        if d <= 0.0 {
+            return 0.0;
+        }
+        match self.law {
+            Law::Constant(f) => f,
+            Law::Spring(k) => k * d,
+        }
+    }
+    fn crush_split(&self, _th: f64, d: f64) -> (f64, f64) {
+        (0.75 * d, 0.25 * d)
+    }
+    fn available_crush(&self, _th: f64) -> f64 {
+        self.avail
+    }
+    fn dynamic_factor(&self, _th: f64, _d: f64, v: f64) -> f64 {
+        self.z.z(v)
+    }
+    fn unloading_stiffness(&self) -> f64 {
+        self.k_u
+    }
+}
+
+const M: f64 = 1000.0;
+
+fn pkg(k_gyr: f64, half: f64) -> RigidPackage {
+    RigidPackage {
+        mass: M,
+        inertia_cg: M * k_gyr * k_gyr,
+        top_end_x: half,
+        bottom_end_x: -half,
+    }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// Energy must close to 0.1 % in every run.
+fn energy_closes(r: &Response) {
+    assert!(
+        r.energy.relative_residual < 1e-3,
+        "energy residual {:?}",
+        r.energy
+    );
+}
+
+fn end_case(gravity: bool) -> DropCase {
+    DropCase {
+        gravity,
+        ..DropCase::new(FRAC_PI_2, 9.0)
+    }
+}
+
+#[test]
+fn constant_force_gives_a_rectangular_pulse() {
+    // F = 60 M g0 with rigid unloading: constant deceleration a = F/M - g, crush V0^2/(2a),
+    // duration V0/a, no rebound.
+    let f = 60.0 * M * G0;
+    let lim = PointLimiter::new(2.0, 1.0, Law::Constant(f), f64::INFINITY);
+    for gravity in [true, false] {
+        let case = end_case(gravity);
+        let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+        let v0 = (2.0 * G0 * 9.0).sqrt();
+        let a = f / M - case.g();
+        let p = r.primary().unwrap();
+        assert!(rel(p.peak_decel, a) < 1e-6, "peak {}", p.peak_decel);
+        assert!(rel(p.peak_g, a / G0) < 1e-6);
+        assert!(
+            rel(p.max_crush, v0 * v0 / (2.0 * a)) < 1e-6,
+            "crush {}",
+            p.max_crush
+        );
+        assert!(rel(p.duration, v0 / a) < 1e-6, "duration {}", p.duration);
+        assert_eq!(p.end, EndReason::Separation);
+        assert!(p.rebound_velocity.unwrap().abs() < 1e-6 * v0);
+        assert!(rel(p.max_crush_ext, 0.75 * p.max_crush) < 1e-12);
+        assert!(p.bottoming.is_none());
+        energy_closes(&r);
+        // all of the energy went into crushing
+        assert!(
+            rel(
+                r.energy.plastic,
+                r.energy.initial - r.energy.potential_change
+            ) < 1e-6
+        );
+    }
+}
+
+#[test]
+fn linear_spring_gives_a_half_sine() {
+    // f = k d, k_u = k, z = 1, no gravity: D = V0/w sin(w t), peak V0 w, duration pi/w,
+    // rebound V0.
+    let k = 4.0e8;
+    let lim = PointLimiter::new(2.0, 1.0, Law::Spring(k), k);
+    let case = end_case(false);
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+    let v0 = case.impact_speed();
+    let w = (k / M).sqrt();
+    let p = r.primary().unwrap();
+    assert!(rel(p.peak_decel, v0 * w) < 1e-4, "peak {}", p.peak_decel);
+    assert!(rel(p.t_peak, 0.5 * PI / w) < 1e-4);
+    assert!(rel(p.max_crush, v0 / w) < 1e-4);
+    assert!(rel(p.duration, PI / w) < 1e-4, "duration {}", p.duration);
+    assert!(rel(p.rebound_velocity.unwrap(), v0) < 1e-4);
+    assert_eq!(p.end, EndReason::Separation);
+    energy_closes(&r);
+    // elastic all the way: nothing absorbed
+    assert!(r.energy.plastic.abs() < 1e-6 * r.energy.initial);
+}
+
+#[test]
+fn side_drop_sums_both_limiters() {
+    // two identical springs at 0 deg act as one of stiffness 2k
+    let k = 2.0e8;
+    let lim = PointLimiter::new(2.0, 1.0, Law::Spring(k), k);
+    let case = DropCase {
+        gravity: false,
+        ..DropCase::new(0.0, 9.0)
+    };
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+    let w = (2.0 * k / M).sqrt();
+    let p = r.primary().unwrap();
+    assert_eq!(p.limiter, Limiter::Both);
+    assert!(rel(p.peak_decel, case.impact_speed() * w) < 1e-4);
+    assert!(rel(p.duration, PI / w) < 1e-4);
+    energy_closes(&r);
+}
+
+#[test]
+fn elastic_unloading_with_gravity_rebounds_as_predicted() {
+    // constant F, elastic line k_u, gravity on: on the line the force falls from F to 0 over
+    // F/k_u, so 1/2 M v_sep^2 = F^2/(2 k_u) - M g F/k_u.
+    let f = 40.0 * M * G0;
+    let ku = 5.0e8;
+    let lim = PointLimiter::new(2.0, 1.0, Law::Constant(f), ku);
+    let case = end_case(true);
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+    let p = r.primary().unwrap();
+    let v_sep = (f * (f - 2.0 * M * G0) / (M * ku)).sqrt();
+    assert!(rel(p.rebound_velocity.unwrap(), v_sep) < 1e-5, "{:?}", p);
+    let a = f / M - G0;
+    let v0 = case.impact_speed();
+    assert!(rel(p.max_crush, v0 * v0 / (2.0 * a)) < 1e-6);
+    energy_closes(&r);
+    assert!(
+        rel(
+            r.energy.plastic,
+            r.energy.initial + M * G0 * p.max_crush - f * f / (2.0 * ku)
+        ) < 1e-5
+    );
+}
+
+#[test]
+fn bottoming_is_located_at_the_available_crush() {
+    // a weak constant force crushes past the available crush 0.1 m
+    let f = 30.0 * M * G0;
+    let mut lim = PointLimiter::new(2.0, 1.0, Law::Constant(f), f64::INFINITY);
+    lim.avail = 0.1;
+    let case = end_case(true);
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+    let p = r.primary().unwrap();
+    let b = p.bottoming.expect("must bottom");
+    assert!((b.crush - 0.1).abs() < 1e-9);
+    // time of bottoming from D = V0 t - a t^2 / 2 = 0.1
+    let (v0, a) = (case.impact_speed(), f / M - G0);
+    let tb = (v0 - (v0 * v0 - 2.0 * a * 0.1).sqrt()) / a;
+    assert!(rel(b.time, tb) < 1e-7);
+}
+
+/// Rigid-body slapdown velocity ratio (no gravity, no friction, springs at the rod ends).
+///
+/// Impulse P at the nose (arm a_n = b_n k): v' = v0 - P/M, omega' = P a_n / (M k^2); the nose
+/// velocity after is v0 - (P/M)(1 + b_n^2) = -e v0, so P/M = (1 + e) v0 / (1 + b_n^2); the
+/// tail (arm a_t = b_t k, other side) then falls at v0 + (P/M)(b_n b_t - 1):
+/// v_t/v0 = 1 + (1 + e)(b_n b_t - 1)/(1 + b_n^2), i.e. 2 b_n (b_n + b_t)/(1 + b_n^2) - 1 for
+/// e = 1 (elastic unloading) and b_n (b_n + b_t)/(1 + b_n^2) for e = 0 (rigid unloading).
+#[test]
+fn slapdown_velocity_ratio_matches_impulse_momentum() {
+    let k_gyr = 1.0;
+    let k = 1.0e11;
+    for (b_n, b_t) in [(1.5, 1.5), (1.2, 1.8)] {
+        for elastic in [true, false] {
+            let ku = if elastic { k } else { f64::INFINITY };
+            let top = PointLimiter::new(b_n * k_gyr, 0.0, Law::Spring(k), ku);
+            let bottom = PointLimiter::new(b_t * k_gyr, 0.0, Law::Spring(k), ku);
+            let case = DropCase {
+                gravity: false,
+                model: Model::Planar,
+                ..DropCase::new(0.5f64.to_radians(), 9.0)
+            };
+            let r = planar_drop(&pkg(k_gyr, 2.0), &top, &bottom, &case).unwrap();
+            let s = r.secondary().expect("the tail must strike");
+            assert_eq!(s.limiter, Limiter::Bottom);
+            let ratio = s.contact_velocity / case.impact_speed();
+            let expect = if elastic {
+                2.0 * b_n * (b_n + b_t) / (1.0 + b_n * b_n) - 1.0
+            } else {
+                b_n * (b_n + b_t) / (1.0 + b_n * b_n)
+            };
+            assert!(
+                rel(ratio, expect) < 5e-3,
+                "b_n {b_n} b_t {b_t} elastic {elastic}: ratio {ratio} expected {expect}"
+            );
+            energy_closes(&r);
+        }
+    }
+}
+
+/// A HI-STAR-100-like test double (full scale, SI): lowest point of each limiter at
+/// (3.57 m, 1.63 m), linear crush stiffness, steep elastic unloading, z = 1 + 0.01 v.
+fn histar_like() -> (RigidPackage, PointLimiter) {
+    let k = 2.5e8;
+    let mut lim = PointLimiter::new(3.57, 1.63, Law::Spring(k), 20.0 * k);
+    lim.z = DynamicMultiplier::Linear { a: 1.0, b: 0.01 };
+    lim.avail = 0.40;
+    let pkg = RigidPackage {
+        mass: 127_913.0,
+        inertia_cg: 4.223e5,
+        top_end_x: 3.57,
+        bottom_end_x: -3.57,
+    };
+    (pkg, lim)
+}
+
+#[test]
+fn paper_and_planar_slapdown_side_by_side() {
+    let (pkg, lim) = histar_like();
+    let base = DropCase::new(15f64.to_radians(), 9.0);
+    let v0 = base.impact_speed();
+    let paper = paper_slapdown(&pkg, &lim, &lim, &base).unwrap();
+    let none = planar_drop(
+        &pkg,
+        &lim,
+        &lim,
+        &DropCase {
+            model: Model::Planar,
+            ..base
+        },
+    )
+    .unwrap();
+    let stick = planar_drop(
+        &pkg,
+        &lim,
+        &lim,
+        &DropCase {
+            model: Model::Planar,
+            friction: Friction::Stick,
+            ..base
+        },
+    )
+    .unwrap();
+    for r in [&paper, &none, &stick] {
+        energy_closes(r);
+        let p = r.primary().unwrap();
+        let s = r.secondary().expect("secondary impact");
+        assert_eq!(p.limiter, Limiter::Top);
+        assert_eq!(s.limiter, Limiter::Bottom);
+        // the secondary end arrives faster than the drop speed: the slapdown effect
+        assert!(s.contact_velocity > v0, "{} <= {v0}", s.contact_velocity);
+        assert!(s.t_contact > p.t_contact);
+        assert!(p.max_crush > 0.0 && s.max_crush > 0.0);
+        assert!(p.peak_g > 0.0 && s.peak_g > 0.0);
+        // the secondary end is the bottom one: its end sees more than the CG
+        assert!(s.peak_g_bottom_end > s.peak_g);
+        assert!(p.bottoming.is_none() && s.bottoming.is_none());
+    }
+    // the paper's step 1 puts the whole mass on the primary, without rotation: more crush than
+    // the rigid body, whose effective mass at the nose is M / (1 + b^2)
+    assert!(paper.primary().unwrap().max_crush > none.primary().unwrap().max_crush);
+    // sticking at the pivot dissipates (nearly) nothing: drift correction only
+    assert!(stick.energy.friction.abs() < 1e-3 * stick.energy.initial);
+    // the planar model's crush rate at the secondary contact is the tail speed from rotation
+    // plus the CG fall; it is bounded by the free fall from the drop height plus rotation
+    let s = none.secondary().unwrap();
+    assert!(
+        s.angular_velocity < 0.0,
+        "package rotates towards the bottom end"
+    );
+}
+
+#[test]
+fn coulomb_friction_zero_equals_frictionless_and_mu_dissipates() {
+    let (pkg, lim) = histar_like();
+    let base = DropCase {
+        model: Model::Planar,
+        ..DropCase::new(15f64.to_radians(), 9.0)
+    };
+    let none = planar_drop(&pkg, &lim, &lim, &base).unwrap();
+    let zero = planar_drop(
+        &pkg,
+        &lim,
+        &lim,
+        &DropCase {
+            friction: Friction::Coulomb(0.0),
+            ..base
+        },
+    )
+    .unwrap();
+    let (a, b) = (none.secondary().unwrap(), zero.secondary().unwrap());
+    assert!(rel(a.peak_g, b.peak_g) < 1e-6);
+    assert!(rel(a.max_crush, b.max_crush) < 1e-6);
+    let mu = planar_drop(
+        &pkg,
+        &lim,
+        &lim,
+        &DropCase {
+            friction: Friction::Coulomb(0.3),
+            ..base
+        },
+    )
+    .unwrap();
+    energy_closes(&mu);
+    assert!(mu.energy.friction >= 0.0);
+    assert!(mu.secondary().is_some());
+}
+
+#[test]
+fn halving_the_tolerance_changes_peaks_and_crush_by_under_0_1_percent() {
+    let (pkg, lim) = histar_like();
+    for theta in [FRAC_PI_2, 15f64.to_radians()] {
+        for model in [Model::Paper, Model::Planar] {
+            let c1 = DropCase {
+                model,
+                rtol: 1e-6,
+                ..DropCase::new(theta, 9.0)
+            };
+            let c2 = DropCase { rtol: 5e-7, ..c1 };
+            let (r1, r2) = (
+                simulate(&pkg, &lim, &lim, &c1).unwrap(),
+                simulate(&pkg, &lim, &lim, &c2).unwrap(),
+            );
+            energy_closes(&r1);
+            energy_closes(&r2);
+            assert_eq!(r1.impacts.len(), r2.impacts.len());
+            for (a, b) in r1.impacts.iter().zip(&r2.impacts) {
+                assert!(
+                    rel(a.peak_g, b.peak_g) < 1e-3,
+                    "{} vs {}",
+                    a.peak_g,
+                    b.peak_g
+                );
+                assert!(rel(a.max_crush, b.max_crush) < 1e-3);
+            }
+        }
+    }
+}
+
+#[test]
+fn invalid_inputs_are_errors_not_panics() {
+    let (pkg, lim) = histar_like();
+    let ok = DropCase::new(0.3, 9.0);
+    let bad_cases = [
+        DropCase { height: 0.0, ..ok },
+        DropCase { height: -1.0, ..ok },
+        DropCase {
+            theta: f64::NAN,
+            ..ok
+        },
+        DropCase { rtol: 0.0, ..ok },
+        DropCase {
+            friction: Friction::Coulomb(-0.1),
+            ..ok
+        },
+    ];
+    for c in bad_cases {
+        assert!(matches!(
+            simulate(&pkg, &lim, &lim, &c),
+            Err(DynamicsError::Invalid { .. })
+        ));
+    }
+    for p in [
+        RigidPackage { mass: 0.0, ..pkg },
+        RigidPackage {
+            inertia_cg: -1.0,
+            ..pkg
+        },
+        RigidPackage {
+            mass: f64::NAN,
+            ..pkg
+        },
+    ] {
+        assert!(simulate(&p, &lim, &lim, &ok).is_err());
+    }
+    let s = [Striker {
+        model: &lim,
+        theta: 1.0,
+    }];
+    assert!(single_impact(-5.0, &s, Limiter::Top, &ok).is_err());
+    let mut nan = histar_like().1;
+    nan.l = f64::NAN;
+    assert!(matches!(
+        simulate(&pkg, &nan, &nan, &ok),
+        Err(DynamicsError::NonFiniteModel(_))
+    ));
+}
+
+#[test]
+fn csv_has_unit_header_and_one_row_per_history_entry() {
+    let (pkg, lim) = histar_like();
+    let r = simulate(&pkg, &lim, &lim, &DropCase::new(FRAC_PI_2, 9.0)).unwrap();
+    let mut buf = Vec::new();
+    r.to_csv(&mut buf).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("t [s],x [m],y [m]"));
+    assert!(header.contains("force_bottom [N]"));
+    assert_eq!(lines.count(), r.history.len());
+    let json = serde_json::to_string(&r.impacts).unwrap();
+    assert!(json.contains("\"peak_g\""));
+}
