@@ -220,6 +220,7 @@ fn bottoming_is_located_at_the_available_crush() {
     let (v0, a) = (case.impact_speed(), f / M - G0);
     let tb = (v0 - (v0 * v0 - 2.0 * a * 0.1).sqrt()) / a;
     assert!(rel(b.time, tb) < 1e-7);
+    energy_closes(&r);
 }
 
 /// Rigid-body slapdown velocity ratio (no gravity, no friction, springs at the rod ends).
@@ -252,8 +253,9 @@ fn slapdown_velocity_ratio_matches_impulse_momentum() {
             } else {
                 b_n * (b_n + b_t) / (1.0 + b_n * b_n)
             };
+            eprintln!("b_n {b_n} b_t {b_t} elastic {elastic}: {ratio:.6} vs {expect:.6}");
             assert!(
-                rel(ratio, expect) < 5e-3,
+                rel(ratio, expect) < 1e-3,
                 "b_n {b_n} b_t {b_t} elastic {elastic}: ratio {ratio} expected {expect}"
             );
             energy_closes(&r);
@@ -283,6 +285,16 @@ fn paper_and_planar_slapdown_side_by_side() {
     let base = DropCase::new(15f64.to_radians(), 9.0);
     let v0 = base.impact_speed();
     let paper = paper_slapdown(&pkg, &lim, &lim, &base).unwrap();
+    let spin = paper_slapdown(
+        &pkg,
+        &lim,
+        &lim,
+        &DropCase {
+            paper_carry_spin: true,
+            ..base
+        },
+    )
+    .unwrap();
     let none = planar_drop(
         &pkg,
         &lim,
@@ -304,7 +316,12 @@ fn paper_and_planar_slapdown_side_by_side() {
         },
     )
     .unwrap();
-    for r in [&paper, &none, &stick] {
+    // the paper's literal step 2 starts from rest: the secondary is driven by gravity alone
+    // and arrives slower than the drop speed (the slapdown amplification is lost)
+    let lit = paper.secondary().expect("secondary impact");
+    assert!(lit.contact_velocity > 0.0 && lit.contact_velocity < v0);
+    energy_closes(&paper);
+    for r in [&spin, &none, &stick] {
         energy_closes(r);
         let p = r.primary().unwrap();
         let s = r.secondary().expect("secondary impact");
@@ -318,6 +335,11 @@ fn paper_and_planar_slapdown_side_by_side() {
         // the secondary end is the bottom one: its end sees more than the CG
         assert!(s.peak_g_bottom_end > s.peak_g);
         assert!(p.bottoming.is_none() && s.bottoming.is_none());
+        eprintln!(
+            "{:?}: primary {:.2} g {:.3} m, secondary {:.2} g {:.3} m at {:.2} m/s, residual {:.1e}",
+            r.kind, p.peak_g, p.max_crush, s.peak_g, s.max_crush, s.contact_velocity,
+            r.energy.relative_residual
+        );
     }
     // the paper's step 1 puts the whole mass on the primary, without rotation: more crush than
     // the rigid body, whose effective mass at the nose is M / (1 + b^2)
@@ -351,6 +373,8 @@ fn coulomb_friction_zero_equals_frictionless_and_mu_dissipates() {
         },
     )
     .unwrap();
+    energy_closes(&none);
+    energy_closes(&zero);
     let (a, b) = (none.secondary().unwrap(), zero.secondary().unwrap());
     assert!(rel(a.peak_g, b.peak_g) < 1e-6);
     assert!(rel(a.max_crush, b.max_crush) < 1e-6);
@@ -461,6 +485,7 @@ fn csv_has_unit_header_and_one_row_per_history_entry() {
     assert!(header.starts_with("t [s],x [m],y [m]"));
     assert!(header.contains("force_bottom [N]"));
     assert_eq!(lines.count(), r.history.len());
+    energy_closes(&r);
     let json = serde_json::to_string(&r.impacts).unwrap();
     assert!(json.contains("\"peak_g\""));
 }

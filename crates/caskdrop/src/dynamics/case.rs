@@ -66,11 +66,15 @@ pub struct DropCase {
     pub gravity: bool,
     /// longest simulated time after first contact (s)
     pub t_max: f64,
+    /// paper model only: start step 2 with the angular momentum the primary force gave the
+    /// package about its CG during step 1 (the "overturning couple" of section 6), transferred
+    /// to the pivot, instead of the paper's d(phi)/dt = 0
+    pub paper_carry_spin: bool,
 }
 
 impl DropCase {
     /// A 9 m style drop at `theta` from `height` with defaults: CG-over-corner 67.5 deg, no
-    /// friction, paper model, rtol 1e-8, gravity on, t_max 2 s.
+    /// friction, paper model (literal, no spin carried), rtol 1e-8, gravity on, t_max 2 s.
     pub fn new(theta: f64, height: f64) -> Self {
         DropCase {
             theta,
@@ -81,6 +85,7 @@ impl DropCase {
             rtol: 1e-8,
             gravity: true,
             t_max: 2.0,
+            paper_carry_spin: false,
         }
     }
 

@@ -22,6 +22,9 @@ pub(crate) enum Phase {
     Plastic,
     /// on the elastic line below the maximum crush (also: not yet touched, d_max = 0)
     Elastic,
+    /// rigid unloading line (k_u infinite) pressed at d_max: the force is a reaction that keeps
+    /// d = d_max, between 0 and the plastic force (planar model only; solved there)
+    Held,
 }
 
 /// Plastic memory of one contact.
@@ -94,6 +97,7 @@ impl Contact {
                 }
             }
             Phase::Elastic => self.elastic_force(d),
+            Phase::Held => self.f_max,
         }
     }
 
@@ -132,6 +136,7 @@ impl Contact {
     pub fn active_events(&self) -> &'static [ContactEvent] {
         match self.phase {
             Phase::Plastic => &[ContactEvent::Turn],
+            Phase::Held => &[],
             Phase::Elastic => {
                 if self.d_sep() < self.d_max {
                     &[

@@ -25,6 +25,10 @@
 //! assert!((r.impacts[0].peak_g - 59.0).abs() < 1e-6); // 60 g of force less 1 g of weight
 //! ```
 
+// Index loops over the fixed-size state and constraint arrays mirror the equations (row i,
+// component k); iterator rewrites would obscure them.
+#![allow(clippy::needless_range_loop)]
+
 mod case;
 mod contact;
 mod limiter_model;

@@ -8,7 +8,10 @@
 //!    carried into step 2 (reported as `transition_loss`): the primary limiter springs back to
 //!    zero force and is reloaded in step 3 only if the package moves down again.
 //! 2. **Rotation about the pivot**: I_p phi'' = -M g R cos(phi) with phi(0) = theta,
-//!    phi'(0) = 0. The pivot is the primary limiter's first contact point (a body point, which
+//!    phi'(0) = 0 (option [`DropCase::paper_carry_spin`]: phi'(0) = -H / I_p, H the angular
+//!    impulse of the primary force about the CG in step 1 — the "overturning couple" the paper
+//!    names but its initial condition drops; the energy so added is counted as a negative
+//!    `transition_loss`). The pivot is the primary limiter's first contact point (a body point, which
 //!    has moved down by D_max during step 1) and does not slide. *Interpretation*: M g R cos(phi)
 //!    is the moment of gravity about the pivot, R cos(phi) being the horizontal distance from the
 //!    pivot to the CG; we compute that distance exactly from the pivot's body position (equal to
@@ -316,7 +319,16 @@ pub fn paper_slapdown(
         scale,
         count: Cell::new(0),
     };
-    let mut y = [th0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    // step 2 starts at rest (paper), or with the angular momentum about the pivot that the
+    // primary force gave about the CG: L_p = I_cg omega + M r x v_cg = H (v_cg = 0 at the
+    // end of step 1), so phi'(0) = -sgn H / I_p (a force at a positive arm lifts its end)
+    let om0 = if case.paper_carry_spin {
+        -sgn[0] * s1.angular_impulse / ip
+    } else {
+        0.0
+    };
+    let spin_energy = 0.5 * ip * om0 * om0;
+    let mut y = [th0, om0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let mut opt = Options {
         rtol: case.rtol,
         h_max: case.t_max / 100.0,
@@ -454,7 +466,7 @@ pub fn paper_slapdown(
         kinetic: 0.5 * ip * y[1] * y[1] + 0.5 * m * y[3] * y[3],
         potential_change: m * g * (k.yc - y0c),
         arm_mismatch: y[6] - absorbed3,
-        transition_loss,
+        transition_loss: transition_loss - spin_energy,
         ..Default::default()
     }
     .close();

@@ -58,6 +58,10 @@ enum Ev {
     Unstick,
     /// slip -> stuck candidate: slip velocity crosses zero
     SlipZero(Direction),
+    /// held rigid contact: reaction falls through zero (release, separation)
+    HeldRelease(usize),
+    /// held rigid contact: reaction rises through the plastic force (crushing resumes)
+    HeldCrush(usize),
 }
 
 /// Everything the right-hand side needs, for one phase.
@@ -94,7 +98,74 @@ struct Eval {
     t_req: f64,
     normal: f64,
     slip_v: f64,
+    /// reaction of held contacts (N)
+    reaction: [f64; 2],
     acc: [f64; 3],
+}
+
+/// Forces and kinematics known before the constraint solve.
+#[derive(Debug, Clone, Copy, Default)]
+struct Known {
+    d: [f64; 2],
+    dd: [f64; 2],
+    slope: [f64; 2],
+    curv: [f64; 2],
+    f: [f64; 2],
+    h: [f64; 2],
+    fsum: f64,
+    q: f64,
+}
+
+/// The friction equation of the constraint solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum FricRow {
+    Zero,
+    /// T = -s mu N, holding s mu
+    Slip(f64),
+    /// no slip of the target line (Coulomb stuck)
+    Target,
+    /// no slip of the pivot (Stick): target acceleration and the pivot's r_x
+    Pivot {
+        target: f64,
+        rx: f64,
+    },
+}
+
+/// d^2(support_depth)/d(theta)^2 by central difference of the slope.
+fn curvature(lim: &dyn LimiterModel, th: f64) -> f64 {
+    let h = 1e-5;
+    (lim.support_slope(th + h) - lim.support_slope(th - h)) / (2.0 * h)
+}
+
+/// Solve a 3x3 linear system by Gaussian elimination with partial pivoting (a singular system
+/// returns zeros).
+fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
+    for c in 0..3 {
+        let p = (c..3)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap_or(c);
+        if a[p][c].abs() < 1e-300 {
+            return [0.0; 3];
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        for r in c + 1..3 {
+            let f = a[r][c] / a[c][c];
+            for k in c..3 {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; 3];
+    for r in (0..3).rev() {
+        let mut s = b[r];
+        for k in r + 1..3 {
+            s -= a[r][k] * x[k];
+        }
+        x[r] = s / a[r][r];
+    }
+    x
 }
 
 impl Sys<'_> {
@@ -106,81 +177,146 @@ impl Sys<'_> {
         }
     }
 
+    /// Reactions (R_0, R_1, T) from the linear constraint equations A u = b: a held contact i
+    /// keeps d_i'' = s_i phi'' + c_i phi'^2 - Y'' = -2 beta d_i' - beta^2 (d_i - d_max); the
+    /// friction row is T = 0, T = -s mu N (slip), the target-line no-slip
+    /// X'' - Y phi'' - phi' Y' = -beta v_s (Coulomb stuck) or the pivot no-slip
+    /// X'' + r_y phi'' - phi'^2 r_x = -2 beta v_p - beta^2 e_p (Stick).
+    #[allow(clippy::too_many_arguments)]
+    fn solve(&self, y: &[f64; 10], k: &Known, row_t: FricRow, ry: f64) -> [f64; 3] {
+        let m = self.pkg.mass;
+        let inertia = self.pkg.inertia_cg;
+        let (yc, om, vy) = (y[1], y[5], y[4]);
+        // phi'' = (q + [-h0, -h1, ry] . u)/I ; Y'' = (F + [1, 1, 0] . u)/M - g ; X'' = T/M
+        let cphi = [-k.h[0] / inertia, -k.h[1] / inertia, ry / inertia];
+        let phi0 = k.q / inertia;
+        let cy = [1.0 / m, 1.0 / m, 0.0];
+        let y0 = k.fsum / m - self.g;
+        let mut a = [[0.0; 3]; 3];
+        let mut b = [0.0; 3];
+        for i in 0..2 {
+            if self.contacts[i].phase == Phase::Held {
+                let s = k.slope[i];
+                for c in 0..3 {
+                    a[i][c] = s * cphi[c] - cy[c];
+                }
+                let e = k.d[i] - self.contacts[i].d_max;
+                let rhs = -2.0 * BAUMGARTE * k.dd[i] - BAUMGARTE * BAUMGARTE * e;
+                b[i] = rhs - k.curv[i] * om * om - s * phi0 + y0;
+            } else {
+                a[i][i] = 1.0;
+            }
+        }
+        match row_t {
+            FricRow::Zero => a[2][2] = 1.0,
+            FricRow::Slip(smu) => {
+                a[2] = [smu, smu, 1.0];
+                b[2] = -smu * k.fsum;
+            }
+            FricRow::Target => {
+                // X'' - Y phi'' = -beta v_s + phi' Y'
+                for c in 0..3 {
+                    a[2][c] = -yc * cphi[c];
+                }
+                a[2][2] += 1.0 / m;
+                b[2] = -BAUMGARTE * (y[3] - om * yc) + om * vy + yc * phi0;
+            }
+            FricRow::Pivot { target, rx } => {
+                for c in 0..3 {
+                    a[2][c] = ry * cphi[c];
+                }
+                a[2][2] += 1.0 / m;
+                b[2] = target + om * om * rx - ry * phi0;
+            }
+        }
+        solve3(a, b)
+    }
+
     fn eval(&self, y: &[f64; 10]) -> Eval {
         let (yc, phi, vx, vy, om) = (y[1], y[2], y[3], y[4], y[5]);
         let m = self.pkg.mass;
         let inertia = self.pkg.inertia_cg;
-        let mut d = [0.0; 2];
-        let mut dd = [0.0; 2];
-        let mut f = [0.0; 2];
-        let mut h = [0.0; 2];
+        let mut k = Known::default();
+        let mut held = [false; 2];
         for i in 0..2 {
             let th = Self::own(i, phi);
             let lim = self.lims[i];
-            d[i] = lim.support_depth(th) - yc;
-            let slope = if i == 0 {
-                lim.support_slope(th)
+            let sg = if i == 0 { 1.0 } else { -1.0 };
+            k.d[i] = lim.support_depth(th) - yc;
+            k.slope[i] = sg * lim.support_slope(th);
+            k.dd[i] = k.slope[i] * om - vy;
+            held[i] = self.contacts[i].phase == Phase::Held;
+            if held[i] {
+                k.curv[i] = curvature(lim, th);
+                k.h[i] = sg * lim.contact_arm(th, k.d[i].max(0.0));
+                continue;
+            }
+            k.f[i] = self.contacts[i].force(lim, th, k.d[i], k.dd[i]);
+            k.h[i] = if k.f[i] > 0.0 {
+                sg * lim.contact_arm(th, k.d[i].max(0.0))
             } else {
-                -lim.support_slope(th)
+                k.slope[i]
             };
-            dd[i] = slope * om - vy;
-            f[i] = self.contacts[i].force(lim, th, d[i], dd[i]);
-            if f[i] > 0.0 {
-                let arm = lim.contact_arm(th, d[i].max(0.0));
-                h[i] = if i == 0 { arm } else { -arm };
-            } else {
-                h[i] = slope;
-            }
         }
-        let normal = f[0] + f[1];
-        // moment of the vertical forces, CCW sign folded in: I phi'' = q + r_y T
-        let q = -(h[0] * f[0] + h[1] * f[1]);
+        k.fsum = k.f[0] + k.f[1];
+        // moment of the known vertical forces, CCW sign folded in: I phi'' = q + ...
+        k.q = -(k.h[0] * k.f[0] + k.h[1] * k.f[1]);
         let slip_v = vx - om * yc;
-        // stuck friction at the target line: T (1/M + Y^2/I) = -beta v_s + Y q / I + phi' Y'
-        let t_req =
-            (-BAUMGARTE * slip_v + yc * q / inertia + om * vy) / (1.0 / m + yc * yc / inertia);
-        let (t_fric, ry, fvx) = match self.friction {
-            Friction::None => (0.0, -yc, slip_v),
-            Friction::Coulomb(mu) => {
-                let t = match self.coulomb {
-                    Coulomb::Stuck => {
-                        if normal > 0.0 {
-                            t_req
-                        } else {
-                            0.0
-                        }
-                    }
-                    Coulomb::Slip(s) => -s * mu * normal,
-                };
-                (t, -yc, slip_v)
-            }
+        let loaded = k.fsum > 0.0 || held[0] || held[1];
+        let (row, ry, fvx) = match self.friction {
+            Friction::None => (FricRow::Zero, -yc, slip_v),
+            Friction::Coulomb(mu) => match self.coulomb {
+                Coulomb::Stuck if loaded => (FricRow::Target, -yc, slip_v),
+                Coulomb::Stuck => (FricRow::Zero, -yc, slip_v),
+                Coulomb::Slip(s) => (FricRow::Slip(s * mu), -yc, slip_v),
+            },
             Friction::Stick => {
                 let r = rot(phi, self.pivot);
                 let vpx = vx + om * r.1;
-                if f[self.primary] > 0.0 {
+                if k.f[self.primary] > 0.0 || held[self.primary] {
                     let err = y[0] + r.0 - self.pivot_x0;
                     let target = -2.0 * BAUMGARTE * vpx - BAUMGARTE * BAUMGARTE * err;
-                    let t = (target - r.1 * q / inertia + om * om * r.0)
-                        / (1.0 / m + r.1 * r.1 / inertia);
-                    (t, r.1, vpx)
+                    (FricRow::Pivot { target, rx: r.0 }, r.1, vpx)
                 } else {
-                    (0.0, r.1, vpx)
+                    (FricRow::Zero, r.1, vpx)
                 }
             }
         };
+        let u = if held[0] || held[1] || !matches!(row, FricRow::Zero) {
+            self.solve(y, &k, row, ry)
+        } else {
+            [0.0; 3]
+        };
+        let t_req = match (self.friction, row) {
+            (Friction::Coulomb(_), FricRow::Target) => u[2],
+            (Friction::Coulomb(_), _) => self.solve(y, &k, FricRow::Target, -yc)[2],
+            _ => 0.0,
+        };
+        let mut f = k.f;
+        let mut reaction = [0.0; 2];
+        for i in 0..2 {
+            if held[i] {
+                f[i] = u[i];
+                reaction[i] = u[i];
+            }
+        }
+        let t_fric = u[2];
+        let normal = f[0] + f[1];
+        let q = -(k.h[0] * f[0] + k.h[1] * f[1]);
         let ax = t_fric / m;
         let ay = normal / m - self.g;
         let al = (q + ry * t_fric) / inertia;
         Eval {
-            d,
-            dd,
+            d: k.d,
+            dd: k.dd,
             f,
-            h,
+            h: k.h,
             t_fric,
             fric_vx: fvx,
             t_req,
             normal,
             slip_v,
+            reaction,
             acc: [ax, ay, al],
         }
     }
@@ -236,6 +372,13 @@ impl OdeSystem<10> for Sys<'_> {
                     _ => 1.0,
                 },
                 Ev::SlipZero(_) => e.slip_v,
+                Ev::HeldRelease(i) => e.reaction[i],
+                Ev::HeldCrush(i) => {
+                    let th = Self::own(i, y[2]);
+                    let d = e.d[i].max(0.0);
+                    e.reaction[i]
+                        - self.lims[i].dynamic_factor(th, d, 0.0) * self.lims[i].static_force(th, d)
+                }
             };
         }
     }
@@ -246,8 +389,9 @@ impl OdeSystem<10> for Sys<'_> {
         match self.table[i] {
             Ev::Contact(_, kind) => event_direction(kind),
             Ev::Bottom(_) | Ev::Rest(_) => Direction::Rising,
-            Ev::Unstick => Direction::Falling,
+            Ev::Unstick | Ev::HeldRelease(_) => Direction::Falling,
             Ev::SlipZero(d) => d,
+            Ev::HeldCrush(_) => Direction::Rising,
         }
     }
     fn scales(&self) -> [f64; 10] {
@@ -299,6 +443,10 @@ fn build_table(
         }
         if c.phase == Phase::Elastic && c.f_max > 0.0 {
             t.push(Ev::Rest(i));
+        }
+        if c.phase == Phase::Held {
+            t.push(Ev::HeldRelease(i));
+            t.push(Ev::HeldCrush(i));
         }
     }
     if let Friction::Coulomb(_) = friction {
@@ -465,12 +613,6 @@ pub fn planar_drop(
             End::Event(k) => sys.table[k],
         };
         let mut stop = false;
-        if std::env::var("CASKDROP_DEBUG").is_ok() && phases < 100000 {
-            eprintln!(
-                "t={t:.6e} ev={ev:?} d={:?} dd={:?} f={:?} phi={} om={}",
-                e.d, e.dd, e.f, y[2], y[5]
-            );
-        }
         match ev {
             Ev::Contact(i, kind) => {
                 if kind == ContactEvent::Reload && tracks[i].t_contact.is_none() {
@@ -480,9 +622,19 @@ pub fn planar_drop(
                     tracks[i].om_contact = y[5];
                 }
                 contacts[i].apply(kind, lims[i], Sys::own(i, y[2]), e.d[i]);
-                if kind == ContactEvent::Separate
-                    || (kind == ContactEvent::Turn && contacts[i].rigid())
-                {
+                let mut separated = kind == ContactEvent::Separate;
+                if kind == ContactEvent::Turn && contacts[i].rigid() {
+                    // rigid unloading: held at d_max if the motion presses on, else free
+                    let mut trial = contacts;
+                    trial[i].phase = Phase::Held;
+                    let r = make(trial, coulomb, bottomed).eval(&y).reaction[i];
+                    if r > 0.0 {
+                        contacts[i].phase = Phase::Held;
+                    } else {
+                        separated = true;
+                    }
+                }
+                if separated {
                     tracks[i].t_sep = Some(t);
                     tracks[i].rebound = Some(-e.dd[i]);
                     let other = 1 - i;
@@ -496,6 +648,21 @@ pub fn planar_drop(
                 }
                 if kind == ContactEvent::Reload || kind == ContactEvent::Recontact {
                     tracks[i].t_sep = None;
+                }
+            }
+            Ev::HeldCrush(i) => {
+                contacts[i].phase = Phase::Plastic;
+                tracks[i].t_sep = None;
+            }
+            Ev::HeldRelease(i) => {
+                contacts[i].phase = Phase::Elastic;
+                tracks[i].t_sep = Some(t);
+                tracks[i].rebound = Some(-e.dd[i]);
+                let other = 1 - i;
+                let other_free = e.f[other] <= 0.0;
+                if (secondary_started || both) && other_free {
+                    end_reason = EndReason::Separation;
+                    stop = true;
                 }
             }
             Ev::Bottom(i) => {

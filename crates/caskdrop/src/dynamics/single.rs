@@ -43,7 +43,7 @@ struct Sys<'a, 'b> {
     g: f64,
     table: Vec<Ev>,
     avail: Vec<f64>,
-    scale: [f64; 4],
+    scale: [f64; 5],
     count: Cell<usize>,
 }
 
@@ -56,8 +56,8 @@ impl Sys<'_, '_> {
     }
 }
 
-impl OdeSystem<4> for Sys<'_, '_> {
-    fn rhs(&self, _t: f64, y: &[f64; 4]) -> [f64; 4] {
+impl OdeSystem<5> for Sys<'_, '_> {
+    fn rhs(&self, _t: f64, y: &[f64; 5]) -> [f64; 5] {
         self.count.set(self.count.get() + 1);
         let (d, v) = (y[0], y[1]);
         let f0 = self.force(0, d, v);
@@ -66,9 +66,16 @@ impl OdeSystem<4> for Sys<'_, '_> {
         } else {
             0.0
         };
-        [v, self.g - (f0 + f1) / self.mass, f0 * v, f1 * v]
+        // angular impulse about the CG of the contact forces (for the paper model's spin option)
+        let s = &self.strikers[0];
+        let arm = if f0 > 0.0 {
+            s.model.contact_arm(s.theta, d.max(0.0))
+        } else {
+            0.0
+        };
+        [v, self.g - (f0 + f1) / self.mass, f0 * v, f1 * v, f0 * arm]
     }
-    fn events(&self, _t: f64, y: &[f64; 4], g: &mut [f64]) {
+    fn events(&self, _t: f64, y: &[f64; 5], g: &mut [f64]) {
         for (k, ev) in self.table.iter().enumerate() {
             g[k] = match *ev {
                 Ev::Contact(i, kind) => self.contacts[i].event_value(kind, y[0], y[1]),
@@ -87,7 +94,7 @@ impl OdeSystem<4> for Sys<'_, '_> {
             Ev::Rest => Direction::Rising,
         }
     }
-    fn scales(&self) -> [f64; 4] {
+    fn scales(&self) -> [f64; 5] {
         self.scale
     }
 }
@@ -149,6 +156,8 @@ pub(crate) struct SingleRun {
     pub t: f64,
     /// crush at the end
     pub d: f64,
+    /// angular impulse about the CG of the first striker's force, integral of F arm dt (N m s)
+    pub angular_impulse: f64,
     /// plastic memory of each striker at the end
     pub contacts: Vec<Contact>,
     /// bottoming flags per striker
@@ -189,7 +198,7 @@ pub(crate) fn run(
     let mut bottomed = vec![false; strikers.len()];
     let mut bottoming: Option<Bottoming> = None;
     let dscale = avail.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-3);
-    let scale = [dscale, v0, e0, e0];
+    let scale = [dscale, v0, e0, e0, mass * v0 * dscale];
     let mut opt = Options {
         rtol: case.rtol,
         h_max: case.t_max / 50.0,
@@ -197,7 +206,7 @@ pub(crate) fn run(
         max_steps: 200_000,
     };
     let mut t = 0.0;
-    let mut y = [0.0, v0, 0.0, 0.0];
+    let mut y = [0.0, v0, 0.0, 0.0, 0.0];
     let mut history = Vec::new();
     let mut peak = (0.0, f64::NEG_INFINITY);
     let mut rhs = 0usize;
@@ -324,12 +333,13 @@ pub(crate) fn run(
         },
         t,
         d: y[0],
+        angular_impulse: y[4],
         contacts,
         bottomed,
     })
 }
 
-fn row(sys: &Sys<'_, '_>, t: f64, y: &[f64; 4]) -> HistoryRow {
+fn row(sys: &Sys<'_, '_>, t: f64, y: &[f64; 5]) -> HistoryRow {
     let f0 = sys.force(0, y[0], y[1]);
     let f1 = if sys.contacts.len() > 1 {
         sys.force(1, y[0], y[1])
