@@ -155,12 +155,62 @@ fn linear_spring_gives_a_half_sine() {
     assert!(rel(p.peak_decel, v0 * w) < 1e-4, "peak {}", p.peak_decel);
     assert!(rel(p.t_peak, 0.5 * PI / w) < 1e-4);
     assert!(rel(p.max_crush, v0 / w) < 1e-4);
-    assert!(rel(p.duration, PI / w) < 1e-4, "duration {}", p.duration);
-    assert!(rel(p.rebound_velocity.unwrap(), v0) < 1e-4);
+    // the separation is an event located on the dense output: much better than the 1e-4 asked
+    assert!(rel(p.duration, PI / w) < 1e-7, "duration {}", p.duration);
+    assert!(rel(p.rebound_velocity.unwrap(), v0) < 1e-6);
     assert_eq!(p.end, EndReason::Separation);
     energy_closes(&r);
     // elastic all the way: nothing absorbed
     assert!(r.energy.plastic.abs() < 1e-6 * r.energy.initial);
+}
+
+#[test]
+fn linear_dynamic_multiplier_with_constant_force() {
+    // z = a + b v, f = F, no gravity, rigid unloading: M V' = -(a + b V) F, so
+    // V(t) = (V0 + a/b) exp(-b F t / M) - a/b, stopping at t* = M/(b F) ln(1 + b V0 / a) after
+    // a crush D = M V0 / (b F) - (a/b) t*; the peak (a + b V0) F / M is at first contact.
+    let (a, b) = (1.1, 0.03);
+    let f = 40.0 * M * G0;
+    let mut lim = PointLimiter::new(2.0, 1.0, Law::Constant(f), f64::INFINITY);
+    lim.z = DynamicMultiplier::Linear { a, b };
+    let case = end_case(false);
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+    let v0 = case.impact_speed();
+    let t_stop = M / (b * f) * (1.0 + b * v0 / a).ln();
+    let p = r.primary().unwrap();
+    // global error of an rtol = 1e-8 integration of an exponential over ~100 steps: ~1e-7
+    assert!(rel(p.duration, t_stop) < 2e-6, "{} vs {t_stop}", p.duration);
+    assert!(rel(p.max_crush, M * v0 / (b * f) - a / b * t_stop) < 2e-6);
+    assert!(rel(p.peak_decel, (a + b * v0) * f / M) < 1e-9);
+    assert!(p.t_peak < 1e-9 * t_stop.max(1.0) + 1e-12);
+    energy_closes(&r);
+}
+
+#[test]
+fn angle_selects_the_model_and_the_striking_limiter() {
+    let f = 60.0 * M * G0;
+    let top = PointLimiter::new(2.0, 1.0, Law::Constant(f), f64::INFINITY);
+    let bottom = PointLimiter::new(2.0, 1.0, Law::Constant(0.5 * f), f64::INFINITY);
+    let p = pkg(1.0, 2.0);
+    // bottom end down, beyond CG-over-corner: single impact on the bottom limiter
+    let r = simulate(&p, &top, &bottom, &DropCase::new(-1.3, 9.0)).unwrap();
+    assert_eq!(r.kind, caskdrop::dynamics::ResponseKind::SingleImpact);
+    assert_eq!(r.primary().unwrap().limiter, Limiter::Bottom);
+    assert!(rel(r.primary().unwrap().peak_g, 29.0) < 1e-6);
+    // below it: slapdown, paper by default, planar on request
+    let c = DropCase::new(0.3, 9.0);
+    assert_eq!(
+        simulate(&p, &top, &bottom, &c).unwrap().kind,
+        caskdrop::dynamics::ResponseKind::PaperSlapdown
+    );
+    let c = DropCase {
+        model: Model::Planar,
+        ..c
+    };
+    assert_eq!(
+        simulate(&p, &top, &bottom, &c).unwrap().kind,
+        caskdrop::dynamics::ResponseKind::Planar
+    );
 }
 
 #[test]

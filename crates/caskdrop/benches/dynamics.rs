@@ -1,0 +1,110 @@
+//! Timing of one single-impact drop and one slapdown with test-double limiter curves
+//! (plain harness, std::time; run with `cargo bench -p caskdrop --bench dynamics`).
+//! Targets on one core: single impact < 0.2 ms, slapdown < 1 ms.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use caskdrop::dynamics::{
+    simulate, DropCase, DynamicMultiplier, Friction, LimiterModel, Model, RigidPackage,
+};
+
+/// Lowest point fixed at (l, r); linear crush stiffness k; elastic unloading 20 k; z = 1 + 0.01 v.
+struct Double {
+    l: f64,
+    r: f64,
+    k: f64,
+    z: DynamicMultiplier,
+}
+
+impl LimiterModel for Double {
+    fn support_depth(&self, th: f64) -> f64 {
+        self.l * th.sin() + self.r * th.cos()
+    }
+    fn support_slope(&self, th: f64) -> f64 {
+        self.l * th.cos() - self.r * th.sin()
+    }
+    fn contact_arm(&self, th: f64, _d: f64) -> f64 {
+        self.l * th.cos() - self.r * th.sin()
+    }
+    fn static_force(&self, _th: f64, d: f64) -> f64 {
+        if d > 0.0 {
+            self.k * d
+        } else {
+            0.0
+        }
+    }
+    fn crush_split(&self, _th: f64, d: f64) -> (f64, f64) {
+        (d, 0.0)
+    }
+    fn available_crush(&self, _th: f64) -> f64 {
+        0.4
+    }
+    fn dynamic_factor(&self, _th: f64, _d: f64, v: f64) -> f64 {
+        self.z.z(v)
+    }
+    fn unloading_stiffness(&self) -> f64 {
+        20.0 * self.k
+    }
+}
+
+fn time(name: &str, target_ms: f64, mut f: impl FnMut() -> usize) {
+    // warm up, then take the best of 5 batches
+    let mut rhs = 0;
+    for _ in 0..20 {
+        rhs = f();
+    }
+    let n = 200;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        for _ in 0..n {
+            black_box(f());
+        }
+        best = best.min(t0.elapsed().as_secs_f64() / n as f64);
+    }
+    println!(
+        "{name:<40} {:>9.4} ms per run ({rhs} RHS evaluations; target < {target_ms} ms)",
+        best * 1e3
+    );
+}
+
+fn main() {
+    let lim = Double {
+        l: 3.57,
+        r: 1.63,
+        k: 2.5e8,
+        z: DynamicMultiplier::Linear { a: 1.0, b: 0.01 },
+    };
+    let pkg = RigidPackage {
+        mass: 127_913.0,
+        inertia_cg: 4.223e5,
+        top_end_x: 3.57,
+        bottom_end_x: -3.57,
+    };
+    let end = DropCase::new(std::f64::consts::FRAC_PI_2, 9.0);
+    time("single impact (end drop)", 0.2, || {
+        simulate(&pkg, &lim, &lim, black_box(&end)).map_or(0, |r| r.rhs_evaluations)
+    });
+    let slap = DropCase {
+        model: Model::Planar,
+        ..DropCase::new(15f64.to_radians(), 9.0)
+    };
+    time("slapdown 15 deg, planar, no friction", 1.0, || {
+        simulate(&pkg, &lim, &lim, black_box(&slap)).map_or(0, |r| r.rhs_evaluations)
+    });
+    let stick = DropCase {
+        friction: Friction::Stick,
+        ..slap
+    };
+    time("slapdown 15 deg, planar, stick", 1.0, || {
+        simulate(&pkg, &lim, &lim, black_box(&stick)).map_or(0, |r| r.rhs_evaluations)
+    });
+    let paper = DropCase {
+        model: Model::Paper,
+        ..slap
+    };
+    time("slapdown 15 deg, paper three-step", 1.0, || {
+        simulate(&pkg, &lim, &lim, black_box(&paper)).map_or(0, |r| r.rhs_evaluations)
+    });
+}
