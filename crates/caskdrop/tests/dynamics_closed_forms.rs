@@ -439,8 +439,31 @@ fn coulomb_friction_zero_equals_frictionless_and_mu_dissipates() {
     )
     .unwrap();
     energy_closes(&mu);
-    assert!(mu.energy.friction >= 0.0);
+    // slipping dissipates: a tenth of the drop energy here
+    assert!(mu.energy.friction > 0.01 * mu.energy.initial);
     assert!(mu.secondary().is_some());
+    // a friction that never saturates during the primary impact holds the target line still:
+    // the primary impact is then the same for any larger mu
+    let run = |m: f64| {
+        planar_drop(
+            &pkg,
+            &lim,
+            &lim,
+            &DropCase {
+                friction: Friction::Coulomb(m),
+                ..base
+            },
+        )
+        .unwrap()
+    };
+    let (r1, r10) = (run(1.0), run(10.0));
+    energy_closes(&r1);
+    energy_closes(&r10);
+    let (p1, p10) = (r1.primary().unwrap(), r10.primary().unwrap());
+    assert!(rel(p1.peak_g, p10.peak_g) < 1e-9);
+    assert!(rel(p1.max_crush, p10.max_crush) < 1e-9);
+    // and it takes more crush from the primary than sliding freely does
+    assert!(p1.max_crush > none.primary().unwrap().max_crush);
 }
 
 #[test]

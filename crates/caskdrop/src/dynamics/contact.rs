@@ -185,3 +185,79 @@ pub(crate) fn event_direction(kind: ContactEvent) -> super::ode::Direction {
         ContactEvent::Reload | ContactEvent::Recontact => Direction::Rising,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// f = k d with z = 1 + 0.1 v.
+    struct Lin(f64);
+    impl LimiterModel for Lin {
+        fn support_depth(&self, _th: f64) -> f64 {
+            1.0
+        }
+        fn contact_arm(&self, _th: f64, _d: f64) -> f64 {
+            0.0
+        }
+        fn static_force(&self, _th: f64, d: f64) -> f64 {
+            if d > 0.0 {
+                self.0 * d
+            } else {
+                0.0
+            }
+        }
+        fn crush_split(&self, _th: f64, d: f64) -> (f64, f64) {
+            (d, 0.0)
+        }
+        fn available_crush(&self, _th: f64) -> f64 {
+            1.0
+        }
+        fn dynamic_factor(&self, _th: f64, _d: f64, v: f64) -> f64 {
+            1.0 + 0.1 * v
+        }
+        fn unloading_stiffness(&self) -> f64 {
+            10.0 * self.0
+        }
+    }
+
+    #[test]
+    fn plastic_memory_cycle() {
+        let lim = Lin(100.0);
+        let mut c = Contact::loading(lim.unloading_stiffness());
+        // loading at 2 m/s: z = 1.2
+        assert!((c.force(&lim, 0.0, 0.5, 2.0) - 60.0).abs() < 1e-12);
+        // turn-around at d = 0.5: F_max = z(0) f(0.5) = 50, continuous with v -> 0
+        c.apply(ContactEvent::Turn, &lim, 0.0, 0.5);
+        assert_eq!(c.phase, Phase::Elastic);
+        assert!((c.f_max - 50.0).abs() < 1e-12);
+        assert!((c.force(&lim, 0.0, 0.5, 0.0) - 50.0).abs() < 1e-12);
+        // elastic line: 50 - 1000 (0.5 - d), zero at d_sep = 0.45, clipped below
+        assert!((c.force(&lim, 0.0, 0.48, -1.0) - 30.0).abs() < 1e-9);
+        assert!((c.d_sep() - 0.45).abs() < 1e-12);
+        assert_eq!(c.force(&lim, 0.0, 0.40, -1.0), 0.0);
+        assert!((c.elastic_energy(30.0) - 0.45).abs() < 1e-12);
+        assert_eq!(c.active_events().len(), 3);
+        // reload past d_max goes back to the plastic curve
+        assert!(c.event_value(ContactEvent::Reload, 0.5 + 1e-9, 1.0) > 0.0);
+        c.apply(ContactEvent::Reload, &lim, 0.0, 0.5);
+        assert_eq!(c.phase, Phase::Plastic);
+        assert!((c.force(&lim, 0.0, 0.6, 1.0) - 66.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn rigid_line_is_force_free_below_the_maximum() {
+        let lim = Lin(100.0);
+        let mut c = Contact::loading(f64::INFINITY);
+        assert!(c.rigid());
+        c.apply(ContactEvent::Turn, &lim, 0.0, 0.5);
+        assert_eq!(c.d_sep(), c.d_max);
+        assert_eq!(c.force(&lim, 0.0, 0.5, 0.0), 0.0);
+        assert_eq!(c.force(&lim, 0.0, 0.4999, -1.0), 0.0);
+        assert_eq!(c.elastic_energy(50.0), 0.0);
+        assert_eq!(c.active_events(), &[ContactEvent::Reload]);
+        // an untouched contact is force-free until the crush rises through zero
+        let u = Contact::untouched(1e3);
+        assert_eq!(u.force(&lim, 0.0, -0.1, 5.0), 0.0);
+        assert!(u.event_value(ContactEvent::Reload, -0.1, 5.0) < 0.0);
+    }
+}

@@ -47,7 +47,10 @@ pub struct ImpactSummary {
     pub t_contact: f64,
     /// own angle of the limiter at its first contact (rad)
     pub theta_contact: f64,
-    /// peak rigid-body deceleration at the CG in this impact's window (g)
+    /// peak rigid-body deceleration at the CG in this impact's window (g): the vertical
+    /// acceleration of the CG, positive up. Windows: the primary's runs from first contact to the
+    /// secondary's first contact (or the end), the secondary's from then to the end; in the
+    /// paper model they are step 1 and step 3.
     pub peak_g: f64,
     /// the same in m/s^2
     pub peak_decel: f64,
@@ -63,7 +66,8 @@ pub struct ImpactSummary {
     pub max_crush_ext: f64,
     /// internal interface crush at the maximum (m)
     pub max_crush_int: f64,
-    /// impact duration (s): first contact to separation, rest or the end of the run
+    /// impact duration (s): first contact to separation, rest or the end of the run (paper
+    /// model primary: the length of step 1, first contact to maximum crush)
     pub duration: f64,
     /// how the impact ended
     pub end: EndReason,

@@ -126,6 +126,14 @@ pub(crate) fn check_model(lim: &dyn LimiterModel, theta: f64) -> Result<(f64, f6
     if !a.is_finite() {
         return Err(DynamicsError::NonFiniteModel("available crush"));
     }
+    let z0 = lim.dynamic_factor(theta, 0.0, 0.0);
+    if !z0.is_finite() || z0 <= 0.0 {
+        return Err(DynamicsError::Invalid {
+            name: "dynamic factor z(0)",
+            value: z0,
+            must: "positive and finite",
+        });
+    }
     let k = lim.unloading_stiffness();
     if k.is_nan() || k <= 0.0 {
         return Err(DynamicsError::Invalid {
@@ -213,7 +221,12 @@ pub(crate) fn run(
     let mut end_reason = EndReason::TimeLimit;
     let mut rebound = None;
     let mut max_crush = 0.0f64;
-    for _ in 0..MAX_PHASES {
+    let mut phases = 0usize;
+    loop {
+        phases += 1;
+        if phases > MAX_PHASES {
+            return Err(DynamicsError::TooManyPhases(MAX_PHASES));
+        }
         let table = build_table(&contacts, &bottomed);
         let sys = Sys {
             strikers,
@@ -281,9 +294,6 @@ pub(crate) fn run(
                     break;
                 }
             },
-        }
-        if history.len() > 1_000_000 {
-            break;
         }
     }
     // energy
