@@ -562,3 +562,40 @@ fn csv_has_unit_header_and_one_row_per_history_entry() {
     let json = serde_json::to_string(&r.impacts).unwrap();
     assert!(json.contains("\"peak_g\""));
 }
+
+/// Replica similitude (DESIGN.md): at scale s with the same materials and drop height, lengths
+/// go as s, masses s^3, inertia s^5, crush stiffness (pressure x area / length) s, velocity 1,
+/// acceleration 1/s, time s. Without gravity the planar slapdown must scale exactly.
+#[test]
+fn quarter_scale_replica_scales_exactly_without_gravity() {
+    let (pkg, lim) = histar_like();
+    let s = 0.25;
+    let mut small = PointLimiter::new(lim.l * s, lim.r * s, Law::Spring(2.5e8 * s), lim.k_u * s);
+    small.z = lim.z.clone();
+    small.avail = lim.avail * s;
+    let spkg = RigidPackage {
+        mass: pkg.mass * s.powi(3),
+        inertia_cg: pkg.inertia_cg * s.powi(5),
+        top_end_x: pkg.top_end_x * s,
+        bottom_end_x: pkg.bottom_end_x * s,
+    };
+    let case = DropCase {
+        gravity: false,
+        model: Model::Planar,
+        ..DropCase::new(15f64.to_radians(), 9.0)
+    };
+    let full = planar_drop(&pkg, &lim, &lim, &case).unwrap();
+    let quarter = planar_drop(&spkg, &small, &small, &case).unwrap();
+    energy_closes(&full);
+    energy_closes(&quarter);
+    assert_eq!(full.impacts.len(), 2);
+    assert_eq!(quarter.impacts.len(), 2);
+    for (f, q) in full.impacts.iter().zip(&quarter.impacts) {
+        assert!(rel(q.peak_g * s, f.peak_g) < 1e-6);
+        assert!(rel(q.peak_g_bottom_end * s, f.peak_g_bottom_end) < 1e-6);
+        assert!(rel(q.max_crush / s, f.max_crush) < 1e-6);
+        assert!(rel(q.duration / s, f.duration) < 1e-6);
+        assert!((q.t_contact / s - f.t_contact).abs() <= 1e-6 * f.t_contact.max(1e-9));
+        assert!(rel(q.contact_velocity, f.contact_velocity) < 1e-6);
+    }
+}

@@ -147,7 +147,8 @@ pub struct HistoryRow {
     pub ax_g: f64,
     /// vertical CG acceleration (g, positive up = deceleration of the fall)
     pub ay_g: f64,
-    /// axis angle (rad, positive with the top end lower)
+    /// axis angle (rad, positive with the top end lower; for a single impact, the striking
+    /// limiter's own angle)
     pub phi: f64,
     /// angular velocity (rad/s)
     pub omega: f64,
