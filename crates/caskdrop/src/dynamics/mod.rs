@@ -13,7 +13,9 @@
 //! impl LimiterModel for Flat {
 //!     fn support_depth(&self, th: f64) -> f64 { 2.0 * th.sin() + 1.0 * th.cos() }
 //!     fn contact_arm(&self, th: f64, _d: f64) -> f64 { 2.0 * th.cos() - th.sin() }
-//!     fn static_force(&self, _th: f64, d: f64) -> f64 { if d > 0.0 { 60.0 * 1000.0 * 9.80665 } else { 0.0 } }
+//!     fn static_force(&self, _th: f64, d: f64) -> f64 {
+//!         if d > 0.0 { 60.0 * 1000.0 * 9.80665 } else { 0.0 }
+//!     }
 //!     fn crush_split(&self, _th: f64, d: f64) -> (f64, f64) { (d, 0.0) }
 //!     fn available_crush(&self, _th: f64) -> f64 { 0.5 }
 //!     fn dynamic_factor(&self, _th: f64, _d: f64, _v: f64) -> f64 { 1.0 }

@@ -11,12 +11,12 @@
 //!    phi'(0) = 0 (option [`DropCase::paper_carry_spin`]: phi'(0) = -H / I_p, H the angular
 //!    impulse of the primary force about the CG in step 1 — the "overturning couple" the paper
 //!    names but its initial condition drops; the energy so added is counted as a negative
-//!    `transition_loss`). The pivot is the primary limiter's first contact point (a body point, which
-//!    has moved down by D_max during step 1) and does not slide. *Interpretation*: M g R cos(phi)
-//!    is the moment of gravity about the pivot, R cos(phi) being the horizontal distance from the
-//!    pivot to the CG; we compute that distance exactly from the pivot's body position (equal to
-//!    R cos(phi) when the pivot lies on the axis, the paper's figure), and phi is the axis angle,
-//!    decreasing as the secondary end falls. I_p = I_cg + M R^2.
+//!    `transition_loss`). The pivot is the primary limiter's first contact point (a body point,
+//!    which has moved down by D_max during step 1) and does not slide. *Interpretation*:
+//!    M g R cos(phi) is the moment of gravity about the pivot, R cos(phi) being the horizontal
+//!    distance from the pivot to the CG; we compute that distance exactly from the pivot's body
+//!    position (equal to R cos(phi) when the pivot lies on the axis, the paper's figure), and phi
+//!    is the axis angle, decreasing as the secondary end falls. I_p = I_cg + M R^2.
 //! 3. **Secondary impact**: I_p phi'' = -M g R cos(phi) + z_2 f_2(D_phi) D (D = horizontal
 //!    moment arm of the secondary force about the pivot) and M Delta'' = M g - z_1 F_1 - z_2 F_2
 //!    (the paper's M Delta'' = z_1 F_1 + z_2 F_2 + M g with resistive forces counted negative),
@@ -28,6 +28,13 @@
 //!    equations are the paper's, uncoupled (no inertial cross terms between Delta and phi); the
 //!    kinetic energy reported is that of the model, 1/2 I_p phi'^2 + 1/2 M Delta'^2. Step 3 ends
 //!    when the secondary limiter separates or its rebound stops, or at the time limit.
+//!
+//! Consequence of the literal reading: the secondary is driven by gravity alone from rest, so it
+//! needs gravity (with `gravity: false` it never comes) and, on a HI-STAR-100-like test double
+//! at 15 deg, the secondary end arrives at 6.2 m/s against a 13.3 m/s drop speed, which cannot
+//! make the secondary the more severe impact as the paper's Table 1 reports. With
+//! `paper_carry_spin` it arrives at 16.9 m/s; the planar model gives 23.8 m/s without friction
+//! and 15.9 m/s with a sticking pivot.
 
 use std::cell::Cell;
 
