@@ -387,7 +387,12 @@ fn paper_and_planar_slapdown_side_by_side() {
         assert!(p.bottoming.is_none() && s.bottoming.is_none());
         eprintln!(
             "{:?}: primary {:.2} g {:.3} m, secondary {:.2} g {:.3} m at {:.2} m/s, res {:.1e}",
-            r.kind, p.peak_g, p.max_crush, s.peak_g, s.max_crush, s.contact_velocity,
+            r.kind,
+            p.peak_g,
+            p.max_crush,
+            s.peak_g,
+            s.max_crush,
+            s.contact_velocity,
             r.energy.relative_residual
         );
     }
