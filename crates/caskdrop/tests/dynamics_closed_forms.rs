@@ -604,3 +604,30 @@ fn quarter_scale_replica_scales_exactly_without_gravity() {
         assert!(rel(q.contact_velocity, f.contact_velocity) < 1e-6);
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    /// Any angle, height, model and friction: a result (or an error), never a panic; energy
+    /// closes whenever the run ends by separation or rest.
+    #[test]
+    fn any_drop_runs_and_closes_energy(
+        theta in -FRAC_PI_2..FRAC_PI_2,
+        height in 0.3f64..12.0,
+        which in 0usize..4,
+    ) {
+        let (pkg, lim) = histar_like();
+        let (model, friction) = [
+            (Model::Paper, Friction::None),
+            (Model::Planar, Friction::None),
+            (Model::Planar, Friction::Stick),
+            (Model::Planar, Friction::Coulomb(0.3)),
+        ][which];
+        let case = DropCase { model, friction, ..DropCase::new(theta, height) };
+        let r = simulate(&pkg, &lim, &lim, &case);
+        proptest::prop_assert!(r.is_ok(), "{:?}", r.err());
+        if let Ok(r) = r {
+            proptest::prop_assert!(r.energy.relative_residual < 1e-3, "{:?}", r.energy);
+            proptest::prop_assert!(!r.impacts.is_empty());
+        }
+    }
+}
