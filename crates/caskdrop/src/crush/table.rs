@@ -130,13 +130,6 @@ impl CrushTable {
         }
     }
 
-    /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex.
-    pub fn support_slope_exact(&self, theta: f64) -> f64 {
-        let o = Orientation::new(theta);
-        let ((s, r), _) = self.envelope.support_points(o, 0.0);
-        (s - self.cg_s) * o.cos - r * o.sin
-    }
-
     /// Range of own angles covered (rad).
     pub fn range(&self) -> (f64, f64) {
         (self.thetas[0], self.thetas[self.thetas.len() - 1])
@@ -148,6 +141,13 @@ impl LimiterModel for CrushTable {
     fn support_depth(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
         self.envelope.support(o) - self.cg_s * o.sin
+    }
+
+    /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex.
+    fn support_slope(&self, theta: f64) -> f64 {
+        let o = Orientation::new(theta);
+        let ((s, r), _) = self.envelope.support_points(o, 0.0);
+        (s - self.cg_s) * o.cos - r * o.sin
     }
 
     fn contact_arm(&self, theta: f64, crush: f64) -> f64 {
