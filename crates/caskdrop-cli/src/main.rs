@@ -4,7 +4,10 @@
 use anyhow::{bail, Context, Result};
 use caskdrop::crush::{drop_angle, CrushCurve, CrushSettings};
 use caskdrop::deck::{builtin_example, load_deck, HISTAR100_NAME};
+use caskdrop::dynamics::{Friction, Model};
 use caskdrop::package::{End, Package};
+use caskdrop::pipeline::{run_drop, DropOptions};
+use caskdrop::report::drop::drop_table;
 use caskdrop::report::fd::{check_tables, fd_table};
 use caskdrop::units::UnitSystem;
 use clap::{Parser, Subcommand, ValueEnum};
@@ -84,6 +87,44 @@ enum Command {
         #[arg(long, default_value_t = 400)]
         steps: usize,
     },
+    /// Simulate a 9 m drop at an angle: single impact or slapdown (paper section 6)
+    Drop {
+        /// input deck (TOML); the built-in example when omitted
+        deck: Option<PathBuf>,
+        /// drop angle: angle of the package axis with the target, deg (0 = side, 90 = end);
+        /// the top limiter strikes first
+        #[arg(long, allow_hyphen_values = true)]
+        theta: f64,
+        /// replica scale (e.g. 0.25 for the paper's quarter-scale drop tests)
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// friction at the target: none, stick (no-slip pivot, as the paper) or mu=0.3 (Coulomb)
+        #[arg(long, default_value = "none")]
+        friction: String,
+        /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
+        #[arg(long, value_enum, default_value = "paper")]
+        model: ModelArg,
+        /// write the time history (history.csv) and the summary (summary.csv, summary.json) here
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModelArg {
+    Paper,
+    Planar,
+}
+
+fn parse_friction(s: &str) -> Result<Friction> {
+    match s {
+        "none" => Ok(Friction::None),
+        "stick" => Ok(Friction::Stick),
+        _ => match s.strip_prefix("mu=").map(str::parse::<f64>) {
+            Some(Ok(mu)) if mu.is_finite() && mu >= 0.0 => Ok(Friction::Coulomb(mu)),
+            _ => bail!("--friction {s}: expected none, stick or mu=VALUE with a coefficient >= 0 (e.g. mu=0.3)"),
+        },
+    }
 }
 
 fn main() {
@@ -144,6 +185,44 @@ fn run(cli: Cli) -> Result<()> {
             if let Some(path) = csv {
                 write(&path, &fd_table(&p, end, &c, u, 1).to_csv())?;
                 println!("wrote {}", path.display());
+            }
+        }
+        Command::Drop {
+            deck,
+            theta,
+            scale,
+            friction,
+            model,
+            out,
+        } => {
+            let fr = parse_friction(&friction)?;
+            let (p, _) = load(&deck, scale)?;
+            let o = DropOptions {
+                friction: fr,
+                model: match model {
+                    ModelArg::Paper => Model::Paper,
+                    ModelArg::Planar => Model::Planar,
+                },
+                ..DropOptions::default()
+            };
+            let (r, tables) = run_drop(&p, theta, &o)?;
+            let what = format!("{:?} model, friction {friction}", r.kind).to_lowercase();
+            let t = drop_table(&p, theta, &r, &tables, u, &what);
+            println!("{}", t.to_text());
+            if let Some(dir) = out {
+                std::fs::create_dir_all(&dir)
+                    .with_context(|| format!("cannot create {}", dir.display()))?;
+                let hist = dir.join("history.csv");
+                let file = std::fs::File::create(&hist)
+                    .with_context(|| format!("cannot write {}", hist.display()))?;
+                r.to_csv(std::io::BufWriter::new(file))
+                    .with_context(|| format!("cannot write {}", hist.display()))?;
+                write(&dir.join("summary.csv"), &t.to_csv())?;
+                write(
+                    &dir.join("summary.json"),
+                    &serde_json::to_string_pretty(&r.impacts)?,
+                )?;
+                println!("wrote {}, summary.csv, summary.json", hist.display());
             }
         }
     }

@@ -29,6 +29,7 @@ pub mod dynamics;
 pub mod geometry;
 pub mod material;
 pub mod package;
+pub mod pipeline;
 pub mod plot;
 pub mod report;
 pub mod testdata;

@@ -30,9 +30,19 @@ impl AreaTable {
         step: f64,
         settings: CrushSettings,
     ) -> Result<AreaTable, CrushError> {
-        let n = (((hi - lo) / step).ceil() as usize).max(1);
+        let n = if hi - lo <= 1e-12 {
+            0
+        } else {
+            (((hi - lo) / step).ceil() as usize).max(1)
+        };
         let thetas: Vec<f64> = (0..=n)
-            .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+            .map(|i| {
+                if n == 0 {
+                    lo
+                } else {
+                    lo + (hi - lo) * i as f64 / n as f64
+                }
+            })
             .collect();
         let geom = &p.limiter(end).geometry;
         let areas = thetas

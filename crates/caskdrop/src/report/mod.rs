@@ -1,5 +1,6 @@
 //! Reports: tables (text, CSV, JSON, Markdown) of every stage's results.
 
+pub mod drop;
 pub mod fd;
 pub mod table;
 
