@@ -606,16 +606,20 @@ fn quarter_scale_replica_scales_exactly_without_gravity() {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
-    /// Any angle, height, model and friction: a result (or an error), never a panic; energy
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// Any angle, height, model, friction and unloading (elastic or rigid): a result (or an error), never a panic; energy
     /// closes whenever the run ends by separation or rest.
     #[test]
     fn any_drop_runs_and_closes_energy(
         theta in -FRAC_PI_2..FRAC_PI_2,
         height in 0.3f64..12.0,
         which in 0usize..4,
+        rigid in proptest::bool::ANY,
     ) {
-        let (pkg, lim) = histar_like();
+        let (pkg, mut lim) = histar_like();
+        if rigid {
+            lim.k_u = f64::INFINITY;
+        }
         let (model, friction) = [
             (Model::Paper, Friction::None),
             (Model::Planar, Friction::None),

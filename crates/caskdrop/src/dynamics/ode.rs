@@ -278,7 +278,8 @@ fn locate<S: OdeSystem<N>, const N: usize>(
 /// step ends in its [`Direction`] (strictly from the start side, so an event function that is zero
 /// at a restart does not re-trigger). The earliest root among triggered events is located on the
 /// dense output, and the returned state there is recomputed by one Dormand–Prince step from the
-/// start of the step (5th order, not the 4th-order interpolant).
+/// start of the step (5th order, not the 4th-order interpolant) unless that state falls short of
+/// the crossing by rounding, in which case the interpolated state is returned.
 pub(crate) fn integrate<S: OdeSystem<N>, const N: usize>(
     sys: &S,
     t0: f64,
@@ -366,6 +367,16 @@ pub(crate) fn integrate<S: OdeSystem<N>, const N: usize>(
                 (ye, rce)
             } else {
                 (y, [y, [0.0; N], [0.0; N], [0.0; N], [0.0; N]])
+            };
+            // the re-stepped state must be past the crossing, or the restart would see the same
+            // event again at once (a zero-length loop); otherwise take the dense-output state,
+            // which is past it by construction of `locate`
+            let dense = step.eval(te);
+            sys.events(te, &ye, &mut g1[..ne]);
+            let ye = if crossed(sys.direction(i), g0[i], g1[i]) {
+                ye
+            } else {
+                dense
             };
             let step = Step {
                 t0: t,

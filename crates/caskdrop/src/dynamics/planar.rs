@@ -627,8 +627,15 @@ pub fn planar_drop(
                     // rigid unloading: held at d_max if the motion presses on, else free
                     let mut trial = contacts;
                     trial[i].phase = Phase::Held;
-                    let r = make(trial, coulomb, bottomed).eval(&y).reaction[i];
-                    if r > 0.0 {
+                    let mut tsys = make(trial, coulomb, bottomed);
+                    let r = tsys.eval(&y).reaction[i];
+                    // with unlimited (Stick) or large friction the rigid contact can be
+                    // inconsistent (Painlevé): no reaction >= 0 with friction, yet the free
+                    // motion presses on. Then the frictionless decision is taken, and the held
+                    // contact may carry a small tension until it reloads or releases.
+                    tsys.friction = Friction::None;
+                    let r_free = tsys.eval(&y).reaction[i];
+                    if r > 0.0 || r_free > 0.0 {
                         contacts[i].phase = Phase::Held;
                     } else {
                         separated = true;
@@ -673,10 +680,12 @@ pub fn planar_drop(
                 });
             }
             Ev::Rest(i) => {
+                // the rebound stopped while still in contact (not the apex of a bounce in flight)
                 let sec = 1 - primary;
-                if (secondary_started && (i == sec || both))
-                    || (!secondary_started && i == primary && (y[5] * sign(primary) >= 0.0))
-                {
+                let after_secondary = secondary_started && (i == sec || both);
+                let primary_settles =
+                    !secondary_started && i == primary && y[5] * sign(primary) >= 0.0;
+                if e.f[i] > 0.0 && (after_secondary || primary_settles) {
                     tracks[i].rested = true;
                     end_reason = EndReason::Rest;
                     stop = true;
