@@ -531,7 +531,7 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
             if vs.is_empty() {
                 return Err(ctx.err(r.dynamic.span().start, &at("dynamic.table"), None, "the table is empty"));
             }
-            DynamicLaw::Table { v: vs, z: zs }
+            DynamicLaw::Table(vs.into_iter().zip(zs).collect())
         }
         _ => {
             return Err(ctx.err(

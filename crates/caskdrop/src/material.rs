@@ -1,6 +1,7 @@
 //! Honeycomb pressure-strain law p = f(p_c, eps) (paper section 3), the off-axis reduction of
 //! uniaxial honeycomb, and the temperature factor on crush strength.
 
+use crate::dynamics::DynamicMultiplier;
 use serde::Serialize;
 
 /// Shape of the pressure-strain curve of a crush material.
@@ -164,42 +165,9 @@ impl Material {
     }
 }
 
-/// Dynamic multiplier z on the static crush resistance as a function of the local crush velocity
-/// v (m/s, positive when crushing) (paper section 6: "a linear function of local crush velocity").
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub enum DynamicLaw {
-    /// z = a (constant)
-    Constant(f64),
-    /// z = a + b v
-    Linear {
-        /// intercept a (dimensionless)
-        a: f64,
-        /// slope b (s/m)
-        b: f64,
-    },
-    /// tabulated z(v): velocities strictly increasing from 0, linear interpolation, clamped
-    Table {
-        /// velocities, m/s
-        v: Vec<f64>,
-        /// multiplier at each velocity
-        z: Vec<f64>,
-    },
-}
-
-impl DynamicLaw {
-    /// z(v); negative velocities (unloading) use z(0).
-    pub fn z(&self, v: f64) -> f64 {
-        let v = v.max(0.0);
-        match self {
-            DynamicLaw::Constant(a) => *a,
-            DynamicLaw::Linear { a, b } => a + b * v,
-            DynamicLaw::Table { v: vs, z } => {
-                let last = vs.len().saturating_sub(1);
-                interp_extrapolate(vs, z, v.min(vs.get(last).copied().unwrap_or(0.0)))
-            }
-        }
-    }
-}
+/// The dynamic multiplier law of a material (paper section 6): the dynamics module's
+/// [`DynamicMultiplier`] (constant, z = a + b v, or tabulated).
+pub type DynamicLaw = DynamicMultiplier;
 
 #[cfg(test)]
 mod tests {
@@ -257,17 +225,5 @@ mod tests {
             max_relative = 1e-12
         );
         assert_relative_eq!(CellDirection::CrossCore.off_axis_factor(0.0, 0.1), 1.0);
-    }
-
-    #[test]
-    fn dynamic_law() {
-        assert_relative_eq!(DynamicLaw::Linear { a: 1.0, b: 0.02 }.z(10.0), 1.2);
-        assert_relative_eq!(DynamicLaw::Linear { a: 1.0, b: 0.02 }.z(-3.0), 1.0);
-        let t = DynamicLaw::Table {
-            v: vec![0.0, 10.0],
-            z: vec![1.0, 1.3],
-        };
-        assert_relative_eq!(t.z(5.0), 1.15);
-        assert_relative_eq!(t.z(50.0), 1.3);
     }
 }
