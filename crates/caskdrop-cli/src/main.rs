@@ -104,6 +104,10 @@ enum Command {
         /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
         #[arg(long, value_enum, default_value = "paper")]
         model: ModelArg,
+        /// paper model: start the rotation step with the spin the primary impact gave, instead
+        /// of the paper's literal zero angular velocity
+        #[arg(long)]
+        paper_spin: bool,
         /// write the time history (history.csv) and the summary (summary.csv, summary.json) here
         #[arg(long)]
         out: Option<PathBuf>,
@@ -193,6 +197,7 @@ fn run(cli: Cli) -> Result<()> {
             scale,
             friction,
             model,
+            paper_spin,
             out,
         } => {
             let fr = parse_friction(&friction)?;
@@ -203,6 +208,7 @@ fn run(cli: Cli) -> Result<()> {
                     ModelArg::Paper => Model::Paper,
                     ModelArg::Planar => Model::Planar,
                 },
+                paper_carry_spin: paper_spin,
                 ..DropOptions::default()
             };
             let (r, tables) = run_drop(&p, theta, &o)?;

@@ -32,6 +32,9 @@ pub struct DropOptions {
     pub table_step: f64,
     /// static model resolution
     pub settings: CrushSettings,
+    /// paper model: start the rotation step with the angular momentum the primary impact gave
+    /// (instead of the paper's literal d(phi)/dt = 0)
+    pub paper_carry_spin: bool,
 }
 
 impl Default for DropOptions {
@@ -43,6 +46,7 @@ impl Default for DropOptions {
             gravity: true,
             table_step: 1f64.to_radians(),
             settings: CrushSettings::default(),
+            paper_carry_spin: false,
         }
     }
 }
@@ -150,6 +154,7 @@ pub fn drop_case(p: &Package, theta: f64, o: &DropOptions) -> DropCase {
         model: o.model,
         rtol: o.rtol,
         gravity: o.gravity,
+        paper_carry_spin: o.paper_carry_spin,
         ..DropCase::new(theta, p.drop_height)
     }
 }

@@ -130,6 +130,16 @@ pub enum CrushError {
     /// a drop angle outside [0, 90] deg
     #[error("drop angle theta = {0} deg is outside [0, 90] deg (0 = side drop, 90 = end drop)")]
     Angle(f64),
+    /// a bad angle table
+    #[error("angle table from {lo} to {hi} rad with step {step} rad: expected lo <= hi and a positive step")]
+    Table {
+        /// lowest angle
+        lo: f64,
+        /// highest angle
+        hi: f64,
+        /// step
+        step: f64,
+    },
     /// bad settings
     #[error("crush settings need at least 2 steps and a grid of at least 4 x 4 (got {steps} steps, {strips} x {nodes})")]
     Settings {

@@ -21,7 +21,8 @@ pub struct AreaTable {
 
 impl AreaTable {
     /// Areas of limiter `end` of `p` at own angles from `lo` to `hi` (rad) with step at most
-    /// `step` (rad).
+    /// `step` (rad). Own angles below -89 deg are clamped to -89 deg: there the limiter's end
+    /// points up and its inner face meets the overpack's edge (no honeycomb between at -90).
     pub fn build(
         p: &Package,
         end: End,
@@ -30,6 +31,11 @@ impl AreaTable {
         step: f64,
         settings: CrushSettings,
     ) -> Result<AreaTable, CrushError> {
+        let floor = -89f64.to_radians();
+        let (lo, hi) = (lo.max(floor), hi.max(floor));
+        if !(step > 0.0 && step.is_finite()) || hi < lo {
+            return Err(CrushError::Table { lo, hi, step });
+        }
         let n = if hi - lo <= 1e-12 {
             0
         } else {
