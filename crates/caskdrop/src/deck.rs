@@ -6,7 +6,7 @@
 use crate::crush::LimiterGeometry;
 use crate::geometry::{HoneycombZone, Region, RigidCore, SolidOfRevolution, ZoneMap};
 use crate::material::{CellDirection, DynamicLaw, Material, PressureLaw};
-use crate::package::{Acceptance, Attachment, End, Limiter, Package};
+use crate::package::{Acceptance, Attachment, End, Limiter, Package, TabulatedCurve};
 use crate::units::{parse_quantity, Quantity, G0};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -127,6 +127,8 @@ struct RawLimiter {
     envelope: Option<Spanned<Vec<[S; 2]>>>,
     backbone: Option<Vec<Spanned<Vec<[S; 2]>>>>,
     zones: Option<Vec<Spanned<RawZone>>>,
+    fd_curve: Option<S>,
+    fd_material: Option<S>,
     attachment: Option<Spanned<RawAttachment>>,
 }
 
@@ -787,7 +789,22 @@ fn limiter(
         }),
         None => None,
     };
-    let zones = zones(ctx, r, at_offset, names, materials, &envelope, &core, at)?;
+    let tabulated = match &r.fd_curve {
+        Some(c) => Some(fd_curve(
+            ctx,
+            c,
+            r.fd_material.as_ref(),
+            names,
+            materials,
+            &f("fd_curve"),
+        )?),
+        None => None,
+    };
+    let zones = if tabulated.is_some() && r.zones.is_none() {
+        ZoneMap { zones: Vec::new() }
+    } else {
+        zones(ctx, r, at_offset, names, materials, &envelope, &core, at)?
+    };
     Ok(Limiter {
         end,
         mass,
@@ -799,6 +816,109 @@ fn limiter(
             zones,
         },
         attachment,
+        tabulated,
+    })
+}
+
+/// A user-supplied F-d curve: CSV with header `crush [unit],force [unit]` (e.g.
+/// `crush [in],force [kip]`), rows of numbers, crush strictly increasing from 0, force >= 0.
+fn fd_curve(
+    ctx: &Ctx,
+    c: &S,
+    material: Option<&S>,
+    names: &[String],
+    materials: &[Material],
+    field: &str,
+) -> Result<TabulatedCurve, DeckError> {
+    let path = match &ctx.dir {
+        Some(d) => d.join(c.get_ref()),
+        None => PathBuf::from(c.get_ref()),
+    };
+    let val = Some(format!("\"{}\"", c.get_ref()));
+    let bad = |m: String| ctx.err(c.span().start, field, val.clone(), m);
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| bad(format!("cannot read F-d curve file {file}: {e}")))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| bad(format!("{file} is empty")))?;
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let unit = |col: Option<&&str>, name: &str| -> Option<String> {
+        let c = col?;
+        c.starts_with(name)
+            .then(|| {
+                c.split_once('[')
+                    .and_then(|(_, u)| u.strip_suffix(']'))
+                    .map(|u| u.trim().to_string())
+            })
+            .flatten()
+    };
+    let (Some(du), Some(fu)) = (unit(cols.first(), "crush"), unit(cols.get(1), "force")) else {
+        return Err(bad(format!(
+            "{file} line 1: header must be `crush [unit],force [unit]`, e.g. `crush [in],force [kip]`; found `{header}`"
+        )));
+    };
+    let mut crush = Vec::new();
+    let mut force = Vec::new();
+    for (i, line) in lines {
+        let lineno = i + 1;
+        let row: Vec<&str> = line.split(',').map(str::trim).collect();
+        let num = |k: usize, u: &str, q: Quantity| -> Result<f64, DeckError> {
+            let cell = row.get(k).copied().unwrap_or("");
+            parse_quantity(&format!("{cell} {u}"), q).map_err(|e| {
+                bad(format!(
+                    "{file} line {lineno}, column {}: `{cell}`: {e}",
+                    k + 1
+                ))
+            })
+        };
+        let d = num(0, &du, Quantity::Length)?;
+        let f = num(1, &fu, Quantity::Force)?;
+        if crush.last().is_some_and(|&l: &f64| d <= l) || (crush.is_empty() && d < 0.0) {
+            return Err(bad(format!(
+                "{file} line {lineno}: crush {} {du} does not increase; the crush column must increase strictly from 0",
+                row[0]
+            )));
+        }
+        if f < 0.0 {
+            return Err(bad(format!(
+                "{file} line {lineno}: force {} {fu} is negative; expected a force >= 0",
+                row[1]
+            )));
+        }
+        crush.push(d);
+        force.push(f);
+    }
+    if crush.len() < 2 {
+        return Err(bad(format!("{file}: at least 2 rows are needed")));
+    }
+    if crush[0] > 0.0 {
+        crush.insert(0, 0.0);
+        force.insert(0, 0.0);
+    }
+    let dynamic = match material {
+        Some(m) => {
+            let i = names.iter().position(|n| n == m.get_ref()).ok_or_else(|| {
+                ctx.err(
+                    m.span().start,
+                    &field.replace("fd_curve", "fd_material"),
+                    Some(format!("\"{}\"", m.get_ref())),
+                    format!("no such material; expected one of: {}", names.join(", ")),
+                )
+            })?;
+            materials[i].dynamic.clone()
+        }
+        None => DynamicLaw::Constant(1.0),
+    };
+    Ok(TabulatedCurve {
+        source: file,
+        crush,
+        force,
+        dynamic,
     })
 }
 

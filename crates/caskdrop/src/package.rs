@@ -43,6 +43,21 @@ pub struct Attachment {
     pub transverse: f64,
 }
 
+/// A force-crush curve supplied by the user (a static test or a finite-element run) for a
+/// limiter, used at every angle instead of the interpenetration model; the limiter's geometry still
+/// gives its lowest point, moment arms and available crush.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TabulatedCurve {
+    /// where it came from (the CSV file)
+    pub source: String,
+    /// crush (m), strictly increasing from 0
+    pub crush: Vec<f64>,
+    /// static force (N) at each crush, >= 0
+    pub force: Vec<f64>,
+    /// dynamic multiplier applied to it
+    pub dynamic: crate::material::DynamicLaw,
+}
+
 /// One impact limiter: its crushable geometry in its own outward frame, its mass and the
 /// stiffness of its elastic unloading line.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,6 +74,8 @@ pub struct Limiter {
     pub geometry: LimiterGeometry,
     /// attachment capacity, when declared
     pub attachment: Option<Attachment>,
+    /// user-supplied F-d curve replacing the interpenetration model, when declared
+    pub tabulated: Option<TabulatedCurve>,
 }
 
 /// Acceptance criteria of the design (paper section 2).
@@ -235,6 +252,11 @@ impl Package {
                     g.r_min *= s;
                     g.r_max *= s;
                 }
+            }
+            if let Some(t) = l.tabulated.as_mut() {
+                // same materials: crush x s, force (pressure x area) x s^2
+                t.crush.iter_mut().for_each(|d| *d *= s);
+                t.force.iter_mut().for_each(|f| *f *= s * s);
             }
             if let Some(a) = l.attachment.as_mut() {
                 a.axial *= s * s;

@@ -312,6 +312,51 @@ impl CrushCurve {
         Ok(curve)
     }
 
+    /// A user-supplied F-d curve (static test, finite-element run) at own angle `theta`, resampled
+    /// on the uniform grid of `steps` increments up to the available crush, which is the smaller
+    /// of the geometry's T(theta) and the curve's last crush (beyond it nothing is known, so a
+    /// drop that needs more is reported as bottoming out there). The crush is all counted as
+    /// external (the split is unknown); `centroid_u` is the envelope's lowest point.
+    pub fn from_tabulated(
+        theta: f64,
+        geometry_available: f64,
+        centroid_u: f64,
+        t: &crate::package::TabulatedCurve,
+        steps: usize,
+    ) -> CrushCurve {
+        let last = t.crush[t.crush.len() - 1];
+        let available = geometry_available.min(last);
+        let n = steps.max(2);
+        let delta = available / n as f64;
+        let d: Vec<f64> = (0..=n).map(|k| k as f64 * delta).collect();
+        let force: Vec<f64> = d
+            .iter()
+            .map(|&x| crate::material::interp_extrapolate(&t.crush, &t.force, x))
+            .collect();
+        let mut energy = vec![0.0];
+        for k in 1..=n {
+            let e = energy[k - 1] + 0.5 * (force[k] + force[k - 1]) * delta;
+            energy.push(e);
+        }
+        CrushCurve {
+            theta,
+            available,
+            envelope_support: 0.0,
+            zone_names: vec![format!("tabulated ({})", t.source)],
+            d_ext: d.clone(),
+            d_int: vec![0.0; n + 1],
+            site: vec![CrushSite::External; n + 1],
+            area_ext: vec![vec![0.0; n + 1]],
+            area_int: vec![vec![0.0; n + 1]],
+            zone_force: vec![force.clone()],
+            centroid_u: vec![centroid_u; n + 1],
+            energy,
+            lockup_crush: available,
+            d,
+            force,
+        }
+    }
+
     /// Static force at total crush `d` (linear interpolation; 0 for d <= 0; the last value past
     /// the end, where the limiter has bottomed out).
     pub fn force_at(&self, d: f64) -> f64 {

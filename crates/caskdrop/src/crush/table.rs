@@ -73,6 +73,8 @@ pub struct CrushTable {
     cg_s: f64,
     zone_dynamic: Vec<DynamicLaw>,
     unloading_stiffness: f64,
+    /// last crush of a user-supplied curve (nothing is known beyond it)
+    tabulated_limit: Option<f64>,
 }
 
 impl CrushTable {
@@ -80,11 +82,33 @@ impl CrushTable {
     /// strengths (so tolerance cases reuse the areas).
     pub fn from_areas(p: &Package, end: End, areas: &AreaTable) -> Result<CrushTable, CrushError> {
         let lim = p.limiter(end);
-        let curves = areas
-            .areas
-            .iter()
-            .map(|a| CrushCurve::from_areas(a, &lim.geometry.zones, &p.materials))
-            .collect::<Result<Vec<_>, _>>()?;
+        let curves = match &lim.tabulated {
+            Some(t) => areas
+                .areas
+                .iter()
+                .map(|a| {
+                    let o = Orientation::new(a.theta);
+                    let ((s, r), (s2, r2)) = lim.geometry.envelope.support_points(o, 1e-9);
+                    let u = 0.5 * ((s + s2) * o.cos - (r + r2) * o.sin);
+                    CrushCurve::from_tabulated(a.theta, a.available, u, t, a.steps)
+                })
+                .collect(),
+            None => areas
+                .areas
+                .iter()
+                .map(|a| CrushCurve::from_areas(a, &lim.geometry.zones, &p.materials))
+                .collect::<Result<Vec<_>, _>>()?,
+        };
+        let zone_dynamic = match &lim.tabulated {
+            Some(t) => vec![t.dynamic.clone()],
+            None => lim
+                .geometry
+                .zones
+                .zones
+                .iter()
+                .map(|z| p.materials[z.material].dynamic.clone())
+                .collect(),
+        };
         Ok(CrushTable {
             end,
             thetas: areas.thetas.clone(),
@@ -98,14 +122,9 @@ impl CrushTable {
                 .flat_map(|q| q.profile.iter().copied())
                 .collect(),
             cg_s: p.cg_in(end),
-            zone_dynamic: lim
-                .geometry
-                .zones
-                .zones
-                .iter()
-                .map(|z| p.materials[z.material].dynamic.clone())
-                .collect(),
+            zone_dynamic,
             unloading_stiffness: lim.unloading_stiffness,
+            tabulated_limit: lim.tabulated.as_ref().map(|t| t.crush[t.crush.len() - 1]),
         })
     }
 
@@ -191,7 +210,8 @@ impl LimiterModel for CrushTable {
             .iter()
             .map(|&(s, r)| o.depth(s, r))
             .fold(f64::NEG_INFINITY, f64::max);
-        self.envelope.support(o) - core
+        let geometric = self.envelope.support(o) - core;
+        self.tabulated_limit.map_or(geometric, |t| geometric.min(t))
     }
 
     /// z = sum_z F_z z_z(v) / sum_z F_z, the zones' dynamic multipliers weighted by the force each
