@@ -1,0 +1,81 @@
+//! `caskdrop drop` end to end on the built-in example.
+
+use std::process::Command;
+
+fn caskdrop(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_caskdrop"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn end_drop_prints_a_summary_and_writes_the_history() {
+    let dir = std::env::temp_dir().join(format!("caskdrop-drop-{}", std::process::id()));
+    let (code, out, err) = caskdrop(&[
+        "drop",
+        "--theta",
+        "90",
+        "--out",
+        dir.to_str().expect("utf-8 path"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("single"), "{out}");
+    assert!(out.contains("geometry inferred"));
+    assert!(out.contains("energy [kip in]: initial"));
+    let hist = std::fs::read_to_string(dir.join("history.csv")).expect("history written");
+    let mut lines = hist.lines();
+    assert!(lines.next().is_some_and(|h| h.starts_with("t [s],")));
+    // the deceleration column (ay [g]) reaches the printed peak's order: some row above 10 g
+    let peak = lines
+        .filter_map(|l| l.split(',').nth(6).and_then(|v| v.parse::<f64>().ok()))
+        .fold(0.0f64, f64::max);
+    assert!(peak > 10.0, "peak ay in the history {peak}");
+    assert!(dir.join("summary.json").exists());
+}
+
+#[test]
+fn slapdown_reports_both_impacts_and_the_secondary_contact() {
+    let (code, out, err) = caskdrop(&[
+        "drop",
+        "--theta",
+        "15",
+        "--model",
+        "planar",
+        "--friction",
+        "mu=0.3",
+        "--units",
+        "si",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("primary") && out.contains("secondary"),
+        "{out}"
+    );
+    assert!(out.contains("secondary end at first contact"));
+    assert!(out.contains("[mm]"));
+}
+
+#[test]
+fn bad_arguments_fail_clearly() {
+    let (code, _, err) = caskdrop(&["drop", "--theta", "120"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("theta") && err.contains("[0, 90] deg"),
+        "{err}"
+    );
+    let (code, _, err) = caskdrop(&["drop", "--theta", "15", "--friction", "mu=-1"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("--friction") && err.contains("mu=VALUE"),
+        "{err}"
+    );
+    let (code, _, err) = caskdrop(&["drop", "--theta", "15", "--scale", "0"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--scale"), "{err}");
+}
