@@ -4,6 +4,7 @@
 //! (with a unit). See `docs/deck.md` and `examples/histar100.toml` for the format.
 
 use crate::crush::LimiterGeometry;
+use crate::geometry::solid::ProfileError;
 use crate::geometry::{HoneycombZone, Region, RigidCore, SolidOfRevolution, ZoneMap};
 use crate::material::{CellDirection, DynamicLaw, Material, PressureLaw};
 use crate::package::{Acceptance, Attachment, End, Limiter, Package};
@@ -144,8 +145,7 @@ struct RawZone {
     material: S,
     cells: S,
     crush_strength: S,
-    #[serde(default)]
-    rest: bool,
+    rest: Option<Spanned<bool>>,
     #[serde(default)]
     regions: Vec<Spanned<RawRegion>>,
 }
@@ -255,11 +255,110 @@ pub fn parse_deck(src: &str, file: &str, dir: Option<&Path>) -> Result<Package, 
         src,
         dir: dir.map(Path::to_path_buf),
     };
-    let raw: RawDeck = toml::from_str(src).map_err(|e| {
-        let off = e.span().map_or(0, |s| s.start);
-        ctx.err(off, "deck", None, e.message().to_string())
-    })?;
+    let raw: RawDeck = toml::from_str(src).map_err(|e| toml_error(&ctx, &e))?;
     build(&ctx, raw)
+}
+
+/// What a required field holds, for "missing field" errors.
+fn missing_hint(name: &str) -> String {
+    let q = match name {
+        "mass" => Some(Quantity::Mass),
+        "cg" | "drop_height" | "radius" | "x_min" | "x_max" => Some(Quantity::Length),
+        "peak_g" => Some(Quantity::Acceleration),
+        "crush_strength" => Some(Quantity::Pressure),
+        "axial" | "transverse" => Some(Quantity::Force),
+        _ => None,
+    };
+    match (q, name) {
+        (Some(q), _) => format!("; expected {}", q.expected()),
+        (None, "profile") => "; expected a list of [s, r] points, e.g. profile = [[\"-100 in\", \"48 in\"], [\"100 in\", \"48 in\"]]".into(),
+        (None, "transverse_ratio") => "; expected a number in [0, 1], e.g. transverse_ratio = 0.1".into(),
+        (None, "dynamic") => "; expected e.g. dynamic = { a = 1.0, b = \"0.01 s/m\" }".into(),
+        (None, "cells") => "; expected \"axial\", \"radial\" or \"cross-core\"".into(),
+        (None, "top" | "bottom") => "; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")".into(),
+        _ => String::new(),
+    }
+}
+
+/// A TOML syntax or structure error, located, with the dotted field it concerns when that can
+/// be read from the source (the table header above the error and the key on its line).
+fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
+    let src = ctx.src;
+    let mut off = e.span().map_or(0, |s| s.start).min(src.len());
+    while !src.is_char_boundary(off) {
+        off -= 1;
+    }
+    let msg = e.message().trim().to_string();
+    let structural = [
+        "missing field",
+        "unknown field",
+        "invalid type",
+        "invalid length",
+    ]
+    .iter()
+    .any(|p| msg.starts_with(p));
+    if !structural {
+        return ctx.err(off, "deck", None, format!("not valid TOML: {msg}"));
+    }
+    // the table the error is in: the last header line up to the error's line
+    let line_start = src[..off].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = src[off..].find('\n').map_or(src.len(), |i| off + i);
+    let uncomment = |l: &str| l.split('#').next().unwrap_or("").trim().to_string();
+    let header = src[..line_end]
+        .lines()
+        .map(uncomment)
+        .rfind(|l| l.starts_with('['))
+        .unwrap_or_default();
+    let mut table = header
+        .trim_matches(|c| c == '[' || c == ']')
+        .trim()
+        .to_string();
+    if header.starts_with("[[") {
+        let n = src[..line_end]
+            .lines()
+            .filter(|l| uncomment(l) == header)
+            .count();
+        table = format!("{table}[{}]", n.saturating_sub(1));
+    }
+    let line = &src[line_start..line_end];
+    let key = line
+        .split_once('=')
+        .map(|(k, _)| k.trim())
+        .filter(|k| !k.is_empty() && !k.starts_with('[') && !k.contains('{'))
+        .map(str::to_string);
+    let missing = msg
+        .strip_prefix("missing field `")
+        .and_then(|r| r.split('`').next())
+        .map(str::to_string);
+    let name = if msg.starts_with("missing field") {
+        missing.clone()
+    } else {
+        key
+    };
+    let field = match (table.is_empty(), name) {
+        (false, Some(n)) => format!("{table}.{n}"),
+        (true, Some(n)) => n,
+        (false, None) => table,
+        (true, None) => "deck".to_string(),
+    };
+    let hint = if msg.starts_with("invalid type") && msg.contains("expected a string") {
+        "; a dimensioned value is a string with its unit, e.g. \"9 m\", \"2500 psi\"".to_string()
+    } else if msg.starts_with("invalid type") && msg.contains("expected f64") {
+        "; expected a plain number without quotes or unit, e.g. 0.65".to_string()
+    } else if let Some(m) = &missing {
+        missing_hint(m)
+    } else {
+        String::new()
+    };
+    let value = if msg.starts_with("missing field") || msg.starts_with("unknown field") {
+        None
+    } else {
+        src[off..]
+            .get(..e.span().map_or(0, |s| s.end.saturating_sub(s.start)))
+            .map(|v| v.trim().to_string())
+            .filter(|v| !v.is_empty() && !v.contains('\n'))
+    };
+    ctx.err(off, &field, value, format!("{msg}{hint}"))
 }
 
 /// Read and parse a deck file.
@@ -320,6 +419,19 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         1.0,
     )?;
 
+    let overpack_at = raw.overpack.get_ref().profile.span().start;
+    let (x0, x1) = overpack.s_range();
+    if cg < x0 || cg > x1 {
+        return Err(ctx.err(
+            rp.cg.span().start,
+            "package.cg",
+            Some(format!("\"{}\"", rp.cg.get_ref())),
+            format!(
+                "the CG must lie within the overpack's length, x from {x0:.4} m to {x1:.4} m (same datum as overpack.profile); expected a length"
+            ),
+        ));
+    }
+
     let mut names: Vec<String> = Vec::new();
     let mut materials = Vec::new();
     for (name, m) in &raw.materials {
@@ -338,6 +450,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         &names,
         &materials,
         &overpack,
+        overpack_at,
         "limiters.top",
     )?;
     let bottom_raw = lims.bottom.get_ref();
@@ -359,6 +472,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
                 &names,
                 &materials,
                 &overpack,
+                overpack_at,
                 "limiters.bottom (same as top)",
             )?
         }
@@ -370,16 +484,25 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             &names,
             &materials,
             &overpack,
+            overpack_at,
             "limiters.bottom",
         )?,
     };
     let limiter_mass = top.mass + bottom.mass;
     if limiter_mass >= mass {
+        // point at the heavier limiter's own mass entry
+        let (m, name) = match (&bottom_raw.same_as, &bottom_raw.mass) {
+            (None, Some(bm)) if bottom.mass > top.mass => (Some(bm), "limiters.bottom.mass"),
+            _ => (top_raw.mass.as_ref(), "limiters.top.mass"),
+        };
         return Err(ctx.err(
-            lims.top.span().start,
-            "limiters.*.mass",
-            Some(format!("{limiter_mass} kg")),
-            format!("the two limiters' masses add up to more than the package mass ({mass} kg)"),
+            m.map_or(top_at, |m| m.span().start),
+            name,
+            m.map(|m| format!("\"{}\"", m.get_ref())),
+            format!(
+                "the two limiters weigh {limiter_mass:.0} kg together (top {:.0} kg + bottom {:.0} kg), not less than the package mass {mass:.0} kg; package.mass is the total, limiters included",
+                top.mass, bottom.mass
+            ),
         ));
     }
     Ok(Package {
@@ -451,12 +574,31 @@ fn solid(
         v.reverse();
     }
     SolidOfRevolution::new(v).map_err(|e| {
-        ctx.err(
-            pts.span().start,
-            field,
-            None,
-            format!("{e}. A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"),
-        )
+        // point at the offending point where there is one (indices are in profile order; a
+        // reversed profile never reaches here with an index, it is only used for the overpack)
+        let at = match &e {
+            ProfileError::Decreasing { index, .. } | ProfileError::NegativeRadius { index, .. } => {
+                Some(*index)
+            }
+            ProfileError::NotFinite(index) => Some(*index),
+            _ => None,
+        }
+        .filter(|_| sign > 0.0)
+        .and_then(|i| pts.get_ref().get(i).map(|p| (i, &p[0])));
+        match at {
+            Some((i, s)) => ctx.err(
+                s.span().start,
+                &format!("{field}[{i}][0]"),
+                Some(format!("\"{}\"", s.get_ref())),
+                format!("{e}. A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"),
+            ),
+            None => ctx.err(
+                pts.span().start,
+                field,
+                None,
+                format!("{e}. A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"),
+            ),
+        }
     })
 }
 
@@ -591,16 +733,22 @@ fn coupon(ctx: &Ctx, c: &S, field: &str) -> Result<PressureLaw, DeckError> {
     let bad = |m: String| ctx.err(c.span().start, field, val.clone(), m);
     let text = std::fs::read_to_string(&path)
         .map_err(|e| bad(format!("cannot read coupon file {}: {e}", path.display())))?;
+    // (1-based line number in the file, line), skipping blank and comment lines
     let mut lines = text
         .lines()
-        .filter(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let header = lines
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let (header_no, header) = lines
         .next()
         .ok_or_else(|| bad(format!("{} is empty", path.display())))?;
     let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    if cols.len() != 2 || !cols[0].starts_with("strain") {
+    if cols.len() != 2
+        || !cols[0].starts_with("strain")
+        || !(cols[1].starts_with("pressure") || cols[1].starts_with("ratio"))
+    {
         return Err(bad(format!(
-            "{}: header must be `strain,pressure [psi]` or `strain,ratio`, found `{header}`",
+            "{} line {header_no}: header must be `strain,pressure [psi]` (any pressure unit) or `strain,ratio` (p/p_c), found `{header}`",
             path.display()
         )));
     }
@@ -608,13 +756,22 @@ fn coupon(ctx: &Ctx, c: &S, field: &str) -> Result<PressureLaw, DeckError> {
         .split_once('[')
         .and_then(|(_, u)| u.strip_suffix(']'))
         .map(str::trim);
+    if let Some(u) = unit {
+        // checked for the user's sake; the normalised curve does not depend on it
+        parse_quantity(&format!("1 {u}"), Quantity::Pressure).map_err(|e| {
+            bad(format!(
+                "{} line {header_no}: the pressure unit [{u}]: {e}",
+                path.display()
+            ))
+        })?;
+    }
     let mut strain = Vec::new();
     let mut p = Vec::new();
-    for (i, line) in lines.enumerate() {
+    for (lineno, line) in lines {
         let row: Vec<&str> = line.split(',').map(str::trim).collect();
-        let lineno = i + 2;
         let parse = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite());
-        let (Some(e), Some(v)) = (
+        let (2, Some(e), Some(v)) = (
+            row.len(),
             row.first().and_then(|s| parse(s)),
             row.get(1).and_then(|s| parse(s)),
         ) else {
@@ -623,11 +780,13 @@ fn coupon(ctx: &Ctx, c: &S, field: &str) -> Result<PressureLaw, DeckError> {
                 path.display()
             )));
         };
-        let v = match unit {
-            Some(u) => parse_quantity(&format!("{v} {u}"), Quantity::Pressure)
-                .map_err(|e| bad(format!("{} header: {e}", path.display())))?,
-            None => v,
-        };
+        // the curve is normalised by its own plateau, so the values stay in the file's unit
+        if v < 0.0 {
+            return Err(bad(format!(
+                "{} line {lineno}: pressure {v} is negative; expected a crush pressure >= 0",
+                path.display()
+            )));
+        }
         if strain.last().is_some_and(|&l: &f64| e <= l) || !(0.0..=1.0).contains(&e) {
             return Err(bad(format!(
                 "{} line {lineno}: strain {e} must be in [0, 1] and increase strictly",
@@ -688,6 +847,7 @@ fn limiter(
     names: &[String],
     materials: &[Material],
     overpack: &SolidOfRevolution,
+    overpack_at: usize,
     at: &str,
 ) -> Result<Limiter, DeckError> {
     let f = |n: &str| format!("{at}.{n}");
@@ -697,7 +857,11 @@ fn limiter(
                 at_offset,
                 &f(n),
                 None,
-                format!("missing; expected e.g. {n} = {eg}"),
+                if end == End::Bottom && r.same_as.is_none() {
+                    format!("missing; expected e.g. {n} = {eg}, or same_as = \"top\" to copy the top limiter")
+                } else {
+                    format!("missing; expected e.g. {n} = {eg}")
+                },
             )
         })
     };
@@ -736,41 +900,53 @@ fn limiter(
             v
         },
     };
+    // each rigid part with the deck field and offset that describe it
     let mut parts = Vec::new();
+    let mut sources: Vec<(String, usize)> = Vec::new();
     if let Some(p) = op_local.clipped_below(s0) {
         parts.push(p);
+        sources.push(("overpack.profile".to_string(), overpack_at));
     }
     let backbone = r.backbone.clone().unwrap_or_default();
     for (i, b) in backbone.iter().enumerate() {
-        let sb = solid(ctx, b, &f(&format!("backbone[{i}]")), 1.0)?;
+        let name = f(&format!("backbone[{i}]"));
+        let sb = solid(ctx, b, &name, 1.0)?;
         if let Some(p) = sb.clipped_below(s0) {
             parts.push(p);
+            sources.push((name, b.span().start));
         }
     }
     let core = RigidCore { parts };
-    // the backbone and overpack must stay inside the envelope
-    for (pi, p) in core.parts.iter().enumerate() {
+    // the backbone and overpack must stay inside the envelope: R_part(s) <= R_env(s). Both are
+    // piecewise linear, so checking at every vertex of both (and just inside each vertex, for
+    // flat faces) and on a fine grid is enough.
+    for (p, (name, offset)) in core.parts.iter().zip(&sources) {
         let (a, b) = p.s_range();
         let n = 200;
-        for k in 0..=n {
-            let s = a + (b - a) * k as f64 / n as f64;
+        let mut samples: Vec<f64> = (0..=n).map(|k| a + (b - a) * k as f64 / n as f64).collect();
+        let tiny = 1e-9 * (b - a).max(1e-9);
+        for &(sv, _) in p.profile.iter().chain(&envelope.profile) {
+            samples.extend([sv, sv - tiny, sv + tiny]);
+        }
+        for s in samples.into_iter().filter(|&s| s >= a && s <= b) {
             let rc = p.radius_at(s).unwrap_or(0.0);
             let re = envelope.radius_at(s);
             if re.is_none_or(|re| rc > re + 1e-9) {
-                let what = if pi == 0 && op_local.clipped_below(s0).is_some() {
+                let what = if name.starts_with("overpack") {
                     "the overpack"
                 } else {
-                    "a backbone part"
+                    "the backbone part"
                 };
                 return Err(ctx.err(
-                    env_raw.span().start,
-                    &f("envelope"),
+                    *offset,
+                    name,
                     None,
                     format!(
-                        "{what} pokes through the envelope at s = {:.4} m (radius {:.4} m, envelope radius {}); the envelope must enclose the backbone and the overpack end over its length",
+                        "{what} pokes through the envelope of {at} at s = {:.4} m (its radius {:.4} m, envelope radius {}); the envelope ({}) must enclose the backbone and the overpack end over its length",
                         s,
                         rc,
-                        re.map_or("none (beyond its end)".to_string(), |v| format!("{v:.4} m"))
+                        re.map_or("none: beyond the envelope's end".to_string(), |v| format!("{v:.4} m")),
+                        f("envelope"),
                     ),
                 ));
             }
@@ -816,7 +992,7 @@ fn zones(
     let raw = r.zones.clone().unwrap_or_default();
     if raw.is_empty() {
         return Err(ctx.err(
-            0,
+            at_offset,
             &format!("{at}.zones"),
             None,
             "missing: a limiter needs at least one honeycomb zone ([[limiters.top.zones]])",
@@ -895,8 +1071,17 @@ fn zones(
             }
             regions.push(region);
         }
-        if !z.rest && regions.is_empty() {
+        let rest = z.rest.as_ref().is_some_and(|r| *r.get_ref());
+        if !rest && regions.is_empty() {
             return Err(ctx.err(zs.span().start, &f("regions"), None, "a zone needs regions, or rest = true for the zone that fills the remaining honeycomb"));
+        }
+        if let (true, Some(g)) = (rest, z.regions.first()) {
+            return Err(ctx.err(
+                z.rest.as_ref().map_or(g.span().start, |r| r.span().start),
+                &f("rest"),
+                Some("true".into()),
+                "the rest zone takes all the remaining honeycomb and ignores regions; remove its regions, or remove rest = true",
+            ));
         }
         out.push(HoneycombZone {
             name: z.name.get_ref().clone(),
@@ -905,7 +1090,7 @@ fn zones(
             transverse_ratio: materials[mi].transverse_ratio,
             crush_strength: strength,
             regions,
-            rest: z.rest,
+            rest,
         });
     }
     let rests: Vec<usize> = out
@@ -915,11 +1100,22 @@ fn zones(
         .map(|(i, _)| i)
         .collect();
     if rests.len() > 1 {
+        let rest_at = |i: usize| {
+            raw[i]
+                .get_ref()
+                .rest
+                .as_ref()
+                .map_or(raw[i].span().start, |r| r.span().start)
+        };
+        let (first_line, _) = ctx.loc(rest_at(rests[0]));
         return Err(ctx.err(
-            raw[rests[1]].span().start,
+            rest_at(rests[1]),
             &format!("{at}.zones[{}].rest", rests[1]),
-            None,
-            "only one zone may be the rest zone",
+            Some("true".into()),
+            format!(
+                "zone '{}' (line {first_line}) is already the rest zone; only one zone may be the rest zone",
+                out[rests[0]].name
+            ),
         ));
     }
     // overlaps between zones, within the envelope's bounding box
@@ -932,15 +1128,20 @@ fn zones(
     };
     for i in 0..out.len() {
         for j in i + 1..out.len() {
-            for a in &out[i].regions {
-                for b in &out[j].regions {
+            for (ai, a) in out[i].regions.iter().enumerate() {
+                for (bi, b) in out[j].regions.iter().enumerate() {
                     if a.overlap(b, &bounds) > 1e-12 * (s1 - s0) * bounds.r_max {
+                        let here = raw[j]
+                            .get_ref()
+                            .regions
+                            .get(bi)
+                            .map_or(raw[j].span().start, |g| g.span().start);
                         return Err(ctx.err(
-                            raw[j].span().start,
-                            &format!("{at}.zones[{j}].regions"),
+                            here,
+                            &format!("{at}.zones[{j}].regions[{bi}]"),
                             None,
                             format!(
-                                "zone '{}' overlaps zone '{}'; zones must not overlap",
+                                "zone '{}' overlaps zone '{}' ({at}.zones[{i}].regions[{ai}]) inside the envelope; zones must not overlap (regions are half-open: s_min <= s < s_max, r_min <= r < r_max, so a shared edge is not an overlap)",
                                 out[j].name, out[i].name
                             ),
                         ));
@@ -960,7 +1161,7 @@ fn zones(
                 if envelope.contains(s, rr) && !core.contains(s, rr) && map.zone_at(s, rr).is_none()
                 {
                     return Err(ctx.err(
-                        at_offset,
+                        raw[0].span().start,
                         &format!("{at}.zones"),
                         None,
                         format!("the honeycomb at s = {s:.4} m, r = {rr:.4} m belongs to no zone; add a region or mark one zone rest = true"),

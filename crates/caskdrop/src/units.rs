@@ -39,11 +39,20 @@ impl Dim {
     const fn new(m: i8, l: i8, t: i8) -> Self {
         Dim { m, l, t }
     }
+    // saturating: an absurd power (in^127 in^127) gives a dimension no quantity has, not a panic
     fn pow(self, p: i8) -> Self {
-        Dim::new(self.m * p, self.l * p, self.t * p)
+        Dim::new(
+            self.m.saturating_mul(p),
+            self.l.saturating_mul(p),
+            self.t.saturating_mul(p),
+        )
     }
     fn mul(self, o: Dim) -> Self {
-        Dim::new(self.m + o.m, self.l + o.l, self.t + o.t)
+        Dim::new(
+            self.m.saturating_add(o.m),
+            self.l.saturating_add(o.l),
+            self.t.saturating_add(o.t),
+        )
     }
 }
 
@@ -175,8 +184,8 @@ pub enum UnitError {
         /// what was expected
         expected: &'static str,
     },
-    /// The value is not finite.
-    #[error("'{text}' is not a finite number; expected {expected}")]
+    /// The value is not finite (or overflows, or underflows to zero, in SI units).
+    #[error("'{text}' is not a finite number (or is out of range once converted to SI); expected {expected}")]
     NotFinite {
         /// the text
         text: String,
@@ -271,7 +280,7 @@ fn parse_unit_expr(expr: &str, text: &str, q: Quantity) -> Result<(f64, Dim), Un
                 text: text.to_string(),
                 expected: q.expected(),
             })?;
-            let p = pow * sign;
+            let p = pow.saturating_mul(sign);
             factor *= f.powi(p as i32);
             dim = dim.mul(d.pow(p));
         }
@@ -354,7 +363,14 @@ pub fn parse_quantity(text: &str, q: Quantity) -> Result<f64, UnitError> {
                     expected: q.expected(),
                 });
             }
-            Ok(value * f)
+            let si = value * f;
+            if !si.is_finite() || (si == 0.0 && value != 0.0) {
+                return Err(UnitError::NotFinite {
+                    text: text.to_string(),
+                    expected: q.expected(),
+                });
+            }
+            Ok(si)
         }
     }
 }

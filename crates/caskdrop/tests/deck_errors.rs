@@ -1,0 +1,589 @@
+//! One test per bad input: each starts from the built-in example deck with one edit and checks
+//! that the error names the edited line, the field, the value and what was expected.
+
+use caskdrop::deck::{parse_deck, DeckError, HISTAR100_TOML};
+use caskdrop::material::PressureLaw;
+use std::path::{Path, PathBuf};
+
+const FILE: &str = "deck.toml";
+
+/// The example deck with the unique occurrence of `old` replaced by `new`, and the 1-based line
+/// where `old` started.
+fn edited(old: &str, new: &str) -> (String, usize) {
+    let n = HISTAR100_TOML.matches(old).count();
+    assert_eq!(n, 1, "`{old}` occurs {n} times in the example deck");
+    let at = HISTAR100_TOML.find(old).unwrap();
+    let line = HISTAR100_TOML[..at].matches('\n').count() + 1;
+    (HISTAR100_TOML.replacen(old, new, 1), line)
+}
+
+/// Parse the edited deck; it must fail. Returns the error and the edited line.
+fn fails(old: &str, new: &str) -> (DeckError, usize) {
+    let (src, line) = edited(old, new);
+    match parse_deck(&src, FILE, None) {
+        Ok(_) => panic!("the deck with `{old}` -> `{new}` was accepted"),
+        Err(e) => (e, line),
+    }
+}
+
+/// 1-based line of the unique occurrence of `text` in the example deck.
+fn line_of(text: &str) -> usize {
+    assert_eq!(HISTAR100_TOML.matches(text).count(), 1, "`{text}`");
+    HISTAR100_TOML[..HISTAR100_TOML.find(text).unwrap()]
+        .matches('\n')
+        .count()
+        + 1
+}
+
+fn has(e: &DeckError, words: &[&str]) {
+    let shown = e.to_string();
+    for w in words {
+        assert!(shown.contains(w), "`{w}` not in the message: {shown}");
+    }
+}
+
+#[test]
+fn the_example_itself_parses() {
+    let p = parse_deck(HISTAR100_TOML, FILE, None).unwrap();
+    assert!((p.mass - 282_000.0 * 0.453_592_37).abs() < 1e-6);
+    assert_eq!(p.limiters[0].geometry.zones.zones.len(), 3);
+}
+
+#[test]
+fn display_format_is_file_line_col_field_value_message() {
+    let (e, line) = fails("mass = \"282000 lb\"", "mass = \"282000 in\"");
+    assert_eq!(e.file, FILE);
+    assert_eq!(e.line, line);
+    assert_eq!(e.column, 8);
+    let shown = e.to_string();
+    assert!(
+        shown.starts_with(&format!(
+            "deck.toml:{line}:8: package.mass = \"282000 in\": "
+        )),
+        "{shown}"
+    );
+}
+
+#[test]
+fn malformed_toml() {
+    let (e, line) = fails("drop_height = \"9 m\"", "drop_height = \"9 m");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "deck");
+    assert!(e.message.starts_with("not valid TOML: "), "{e}");
+}
+
+#[test]
+fn missing_package_mass() {
+    let (e, _) = fails("mass = \"282000 lb\"", "");
+    assert_eq!(e.line, line_of("[package]"));
+    assert_eq!(e.field, "package.mass");
+    has(&e, &["missing", "mass"]);
+}
+
+#[test]
+fn missing_envelope() {
+    let (e, _) = fails(
+        "envelope = [[\"81.5625 in\", \"64 in\"], [\"134.711 in\", \"64 in\"], [\"140.510 in\", \"50 in\"]]",
+        "",
+    );
+    assert_eq!(e.line, line_of("[limiters.top]"));
+    assert_eq!(e.field, "limiters.top.envelope");
+    has(&e, &["missing", "envelope = [["]);
+}
+
+#[test]
+fn missing_crush_strength() {
+    let (e, _) = fails("crush_strength = \"2000 psi\"", "");
+    // the zone E's table header
+    assert_eq!(e.line, line_of("name = \"E\"") - 1);
+    assert_eq!(e.field, "limiters.top.zones[0].crush_strength");
+    has(&e, &["missing", "pressure"]);
+}
+
+#[test]
+fn pressure_unit_for_a_length() {
+    let (e, line) = fails("cg = \"0 in\"", "cg = \"12 psi\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.cg");
+    assert_eq!(e.value.as_deref(), Some("\"12 psi\""));
+    has(&e, &["is not a length", "\"128 in\""]);
+}
+
+#[test]
+fn length_unit_for_a_mass() {
+    let (e, line) = fails("mass = \"15000 lb\"", "mass = \"5 in\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.mass");
+    assert_eq!(e.value.as_deref(), Some("\"5 in\""));
+    has(&e, &["is not a mass", "\"282000 lb\""]);
+}
+
+#[test]
+fn number_without_unit() {
+    let (e, line) = fails("drop_height = \"9 m\"", "drop_height = \"9\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.drop_height");
+    assert_eq!(e.value.as_deref(), Some("\"9\""));
+    has(&e, &["has no unit", "a length"]);
+}
+
+#[test]
+fn a_bare_toml_number_for_a_dimensioned_field() {
+    let (e, line) = fails("drop_height = \"9 m\"", "drop_height = 9");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.drop_height");
+    assert_eq!(e.value.as_deref(), Some("9"));
+    has(&e, &["expected a string", "with its unit"]);
+}
+
+#[test]
+fn zero_package_mass() {
+    let (e, line) = fails("mass = \"282000 lb\"", "mass = \"0 lb\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.mass");
+    assert_eq!(e.value.as_deref(), Some("\"0 lb\""));
+    has(&e, &["greater than zero", "a mass"]);
+}
+
+#[test]
+fn negative_drop_height() {
+    let (e, line) = fails("drop_height = \"9 m\"", "drop_height = \"-9 m\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.drop_height");
+    assert_eq!(e.value.as_deref(), Some("\"-9 m\""));
+    has(&e, &["greater than zero", "a length"]);
+}
+
+#[test]
+fn zero_crush_strength() {
+    let (e, line) = fails(
+        "crush_strength = \"2000 psi\"",
+        "crush_strength = \"0 psi\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[0].crush_strength");
+    assert_eq!(e.value.as_deref(), Some("\"0 psi\""));
+    has(&e, &["greater than zero", "a pressure"]);
+}
+
+#[test]
+fn negative_radius() {
+    let (e, line) = fails(
+        "[\"140.510 in\", \"50 in\"]",
+        "[\"140.510 in\", \"-50 in\"]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.envelope[2][1]");
+    assert_eq!(e.value.as_deref(), Some("\"-50 in\""));
+    has(&e, &["negative", "length >= 0"]);
+}
+
+#[test]
+fn decreasing_profile() {
+    let (e, line) = fails("[\"134.711 in\", \"64 in\"]", "[\"70 in\", \"64 in\"]");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.envelope[1][0]");
+    assert_eq!(e.value.as_deref(), Some("\"70 in\""));
+    has(&e, &["must not decrease"]);
+}
+
+#[test]
+fn overpack_of_zero_length() {
+    let (e, line) = fails(
+        "[\"101.5625 in\", \"48 in\"]]",
+        "[\"-101.5625 in\", \"48 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "overpack.profile");
+    has(&e, &["zero length"]);
+}
+
+#[test]
+fn zone_outside_the_envelope() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "regions = [{ s_min = \"150 in\", r_min = \"27.148 in\" }]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].regions[0]");
+    has(&e, &["outside the envelope"]);
+}
+
+#[test]
+fn empty_region() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "regions = [{ s_min = \"122.851 in\", s_max = \"100 in\" }]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].regions[0]");
+    has(&e, &["s_min < s_max"]);
+}
+
+#[test]
+fn overlapping_zones() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "regions = [{ s_min = \"122.851 in\", r_min = \"20 in\" }]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].regions[0]");
+    has(&e, &["zone 'K' overlaps zone 'E'", "regions[0]"]);
+}
+
+#[test]
+fn a_zone_without_regions_nor_rest() {
+    let (e, _) = fails("rest = true", "");
+    assert_eq!(e.line, line_of("name = \"S\"") - 1);
+    assert_eq!(e.field, "limiters.top.zones[2].regions");
+    has(&e, &["rest = true"]);
+}
+
+#[test]
+fn honeycomb_covered_by_no_zone() {
+    let (e, _) = fails("rest = true", "regions = [{ s_max = \"110 in\" }]");
+    // no single line is wrong: reported at the limiter's first zone
+    assert_eq!(e.line, line_of("name = \"E\"") - 1);
+    assert_eq!(e.field, "limiters.top.zones");
+    has(&e, &["belongs to no zone", "rest = true"]);
+}
+
+#[test]
+fn a_rest_zone_with_regions() {
+    let (e, line) = fails(
+        "rest = true",
+        "rest = true\nregions = [{ s_max = \"110 in\" }]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[2].rest");
+    has(&e, &["remaining honeycomb", "regions"]);
+}
+
+#[test]
+fn backbone_radius_beyond_the_envelope() {
+    let (e, line) = fails(
+        "[[\"101.5625 in\", \"44.0 in\"], [\"115.870 in\", \"44.0 in\"]]",
+        "[[\"101.5625 in\", \"70 in\"], [\"115.870 in\", \"70 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.backbone[1]");
+    has(
+        &e,
+        &["pokes through the envelope", "envelope radius 1.6256 m"],
+    );
+}
+
+#[test]
+fn backbone_end_beyond_the_envelope_end() {
+    let (e, line) = fails(
+        "[\"122.851 in\", \"27.148 in\"]]",
+        "[\"145 in\", \"27.148 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.backbone[0]");
+    has(
+        &e,
+        &["pokes through the envelope", "beyond the envelope's end"],
+    );
+}
+
+#[test]
+fn overpack_through_the_envelope() {
+    let (e, line) = fails(
+        "profile = [[\"-101.5625 in\", \"48 in\"], [\"101.5625 in\", \"48 in\"]]",
+        "profile = [[\"-101.5625 in\", \"70 in\"], [\"101.5625 in\", \"70 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "overpack.profile");
+    has(&e, &["the overpack pokes through", "limiters.top"]);
+}
+
+#[test]
+fn unknown_material() {
+    let (e, line) = fails(
+        "material = \"al5052\"\ncells = \"cross-core\"",
+        "material = \"al5056\"\ncells = \"cross-core\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].material");
+    assert_eq!(e.value.as_deref(), Some("\"al5056\""));
+    has(&e, &["no such material", "al5052"]);
+}
+
+#[test]
+fn bad_cell_direction() {
+    let (e, line) = fails("cells = \"radial\"", "cells = \"hexagonal\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[2].cells");
+    assert_eq!(e.value.as_deref(), Some("\"hexagonal\""));
+    has(&e, &["\"axial\", \"radial\" or \"cross-core\""]);
+}
+
+#[test]
+fn lockup_strain_above_one() {
+    let (e, line) = fails("lockup_strain = 0.65", "lockup_strain = 1.2");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.lockup_strain");
+    assert_eq!(e.value.as_deref(), Some("1.2"));
+    has(&e, &["(0, 1)"]);
+}
+
+#[test]
+fn lockup_strain_zero() {
+    let (e, line) = fails("lockup_strain = 0.65", "lockup_strain = 0.0");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.lockup_strain");
+    assert_eq!(e.value.as_deref(), Some("0"));
+    has(&e, &["(0, 1)"]);
+}
+
+#[test]
+fn elastic_strain_above_lockup() {
+    let (e, line) = fails("elastic_strain = 0.02", "elastic_strain = 0.7");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.elastic_strain");
+    assert_eq!(e.value.as_deref(), Some("0.7"));
+    has(&e, &["(0, 0.65)"]);
+}
+
+#[test]
+fn two_rest_zones() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "rest = true",
+    );
+    // reported at the second rest zone, naming the first (the edited line)
+    assert_eq!(e.line, line_of("rest = true"));
+    assert_eq!(e.field, "limiters.top.zones[2].rest");
+    has(&e, &["zone 'K'", &format!("line {line}"), "only one zone"]);
+}
+
+#[test]
+fn bad_same_as() {
+    let (e, line) = fails("same_as = \"top\"", "same_as = \"bottom\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.bottom.same_as");
+    assert_eq!(e.value.as_deref(), Some("\"bottom\""));
+    has(&e, &["expected \"top\""]);
+}
+
+#[test]
+fn limiters_heavier_than_the_package() {
+    let (e, line) = fails("mass = \"15000 lb\"", "mass = \"150000 lb\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.mass");
+    assert_eq!(e.value.as_deref(), Some("\"150000 lb\""));
+    has(&e, &["136078", "127913 kg", "package mass"]);
+}
+
+#[test]
+fn cg_outside_the_overpack() {
+    let (e, line) = fails("cg = \"0 in\"", "cg = \"300 in\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.cg");
+    has(&e, &["overpack", "-2.5797", "2.5797"]);
+}
+
+#[test]
+fn unknown_field() {
+    let (e, line) = fails("cells = \"radial\"", "cells = \"radial\"\ncolour = \"red\"");
+    assert_eq!(e.line, line + 1);
+    assert_eq!(e.field, "limiters.top.zones[2].colour");
+    has(&e, &["unknown field `colour`", "crush_strength"]);
+}
+
+#[test]
+fn inertia_and_inertia_parts_together() {
+    let (e, line) = fails(
+        "drop_height = \"9 m\"",
+        "drop_height = \"9 m\"\n[[package.inertia_parts]]\nname = \"body\"\nmass = \"1 lb\"\nradius = \"1 in\"\nx_min = \"0 in\"\nx_max = \"1 in\"",
+    );
+    assert_eq!(e.line, line - 1);
+    assert_eq!(e.field, "package.inertia");
+    has(&e, &["not both"]);
+}
+
+#[test]
+fn inertia_parts_x_max_below_x_min() {
+    let (src, _) = edited(
+        "inertia = \"1.443e9 lb in^2\"",
+        "[[package.inertia_parts]]\nname = \"body\"\nmass = \"282000 lb\"\nradius = \"48 in\"\nx_min = \"100 in\"\nx_max = \"-100 in\"",
+    );
+    let src = src.replace(
+        "[[package.inertia_parts]]",
+        "drop_height = \"9 m\"\n[[package.inertia_parts]]",
+    );
+    let src = src.replacen("drop_height = \"9 m\"                # 10 CFR", "# ", 1);
+    let e = parse_deck(&src, FILE, None).unwrap_err();
+    let line = src[..src.find("x_max").unwrap()].matches('\n').count() + 1;
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.inertia_parts[0].x_max");
+    assert_eq!(e.value.as_deref(), Some("\"-100 in\""));
+    has(&e, &["greater than x_min"]);
+}
+
+#[test]
+fn inertia_parts_give_the_cylinder_formula() {
+    // one uniform cylinder r = 1 m, L = 4 m, m = 1000 kg, centred on the CG:
+    // I = m (3 r^2 + L^2) / 12 = 1000 * 19 / 12
+    let src = HISTAR100_TOML.replace(
+        "inertia = \"1.443e9 lb in^2\"",
+        "drop_height = \"9 m\"\n[[package.inertia_parts]]\nname = \"body\"\nmass = \"1000 kg\"\nradius = \"1 m\"\nx_min = \"-2 m\"\nx_max = \"2 m\"\n[package.x]",
+    );
+    // move the original drop_height out of the way (it now follows the parts)
+    let src = src.replacen("drop_height = \"9 m\"                # 10 CFR", "# ", 1);
+    let src = src.replace("\n[package.x]", "");
+    let p = parse_deck(&src, FILE, None).unwrap();
+    assert!(
+        (p.inertia - 1000.0 * 19.0 / 12.0).abs() < 1e-9,
+        "{}",
+        p.inertia
+    );
+}
+
+#[test]
+fn dynamic_law_with_two_forms() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { a = 1.0, constant = 1.1 }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic");
+    has(&e, &["exactly one of"]);
+}
+
+#[test]
+fn temperatures_not_increasing() {
+    let (e, line) = fails(
+        "temperature = [[\"-29 C\", 1.0], [\"38 C\", 1.0]]",
+        "temperature = [[\"-29 C\", 1.0], [\"-30 C\", 1.0]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.temperature");
+    assert_eq!(e.value.as_deref(), Some("\"-30 C\""));
+    has(&e, &["increase strictly"]);
+}
+
+#[test]
+fn huge_value_overflowing_to_infinity() {
+    let (e, line) = fails("mass = \"282000 lb\"", "mass = \"1e308 t\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.mass");
+    has(&e, &["finite"]);
+}
+
+#[test]
+fn unit_power_overflow_is_an_error_not_a_panic() {
+    let (e, line) = fails("cg = \"0 in\"", "cg = \"0 in / in^-128\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.cg");
+}
+
+// ---------------------------------------------------------------- coupon CSV materials
+
+/// A fresh directory under the system temp dir for one test.
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("caskdrop-deck-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const ANALYTIC: &str = "elastic_strain = 0.02              # plateau reached at 2 % strain
+lockup_strain = 0.65               # paper: 60-70 %
+lockup_stiffness = 20.0            # p = 21 p_c at full compaction";
+
+fn coupon_deck(dir: &Path, csv: &str) -> (String, usize) {
+    std::fs::write(dir.join("coupon.csv"), csv).unwrap();
+    edited(ANALYTIC, "coupon = \"coupon.csv\"")
+}
+
+#[test]
+fn coupon_good_file() {
+    let dir = temp_dir("good");
+    let (src, _) = coupon_deck(
+        &dir,
+        "# 5052 coupon\nstrain,pressure [psi]\n0.02,2000\n0.2,2000\n0.4,2100\n0.6,2400\n0.7,20000\n",
+    );
+    let p = parse_deck(&src, FILE, Some(&dir)).unwrap();
+    match &p.materials[0].law {
+        PressureLaw::Table { strain, ratio } => {
+            // a (0, 0) point is added in front; normalised by the plateau (median 2000 psi of
+            // 0.2 and 0.4: the upper median, 2100)
+            assert_eq!(strain, &vec![0.0, 0.02, 0.2, 0.4, 0.6, 0.7]);
+            assert!((ratio[2] - 2000.0 / 2100.0).abs() < 1e-12, "{ratio:?}");
+            assert!((ratio[5] - 20000.0 / 2100.0).abs() < 1e-12, "{ratio:?}");
+        }
+        other => panic!("expected a table law, got {other:?}"),
+    }
+}
+
+#[test]
+fn coupon_nan_row() {
+    let dir = temp_dir("nan");
+    let (src, line) = coupon_deck(
+        &dir,
+        "strain,pressure [psi]\n0.02,2000\n\n# comment\n0.2,NaN\n0.4,2100\n",
+    );
+    let e = parse_deck(&src, FILE, Some(&dir)).unwrap_err();
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.coupon");
+    assert_eq!(e.value.as_deref(), Some("\"coupon.csv\""));
+    // the file's own line number counts blank and comment lines
+    has(&e, &["coupon.csv line 5", "two finite numbers", "0.2,NaN"]);
+}
+
+#[test]
+fn coupon_decreasing_strain() {
+    let dir = temp_dir("decr");
+    let (src, line) = coupon_deck(&dir, "strain,ratio\n0.02,1.0\n0.3,1.0\n0.2,1.0\n0.6,1.5\n");
+    let e = parse_deck(&src, FILE, Some(&dir)).unwrap_err();
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.coupon");
+    has(
+        &e,
+        &["coupon.csv line 4", "strain 0.2", "increase strictly"],
+    );
+}
+
+#[test]
+fn coupon_wrong_header() {
+    let dir = temp_dir("header");
+    let (src, line) = coupon_deck(&dir, "strain,force [kip]\n0.02,1.0\n0.3,1.0\n0.6,1.5\n");
+    let e = parse_deck(&src, FILE, Some(&dir)).unwrap_err();
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.coupon");
+    has(
+        &e,
+        &["coupon.csv line 1", "header must be", "strain,force [kip]"],
+    );
+}
+
+#[test]
+fn coupon_pressure_unit_that_is_not_a_pressure() {
+    let dir = temp_dir("unit");
+    let (src, line) = coupon_deck(&dir, "strain,pressure [in]\n0.02,1.0\n0.3,1.0\n0.6,1.5\n");
+    let e = parse_deck(&src, FILE, Some(&dir)).unwrap_err();
+    assert_eq!(e.line, line);
+    has(&e, &["coupon.csv line 1", "not a pressure"]);
+}
+
+#[test]
+fn coupon_missing_file() {
+    let dir = temp_dir("missing");
+    let (src, line) = edited(ANALYTIC, "coupon = \"nope.csv\"");
+    let e = parse_deck(&src, FILE, Some(&dir)).unwrap_err();
+    assert_eq!(e.line, line);
+    assert_eq!(e.value.as_deref(), Some("\"nope.csv\""));
+    has(&e, &["cannot read coupon file", "nope.csv"]);
+}
+
+#[test]
+fn coupon_and_lockup_strain_together() {
+    let (e, line) = fails(
+        "lockup_strain = 0.65",
+        "lockup_strain = 0.65\ncoupon = \"c.csv\"",
+    );
+    assert_eq!(e.line, line + 1);
+    assert_eq!(e.field, "materials.al5052.coupon");
+    has(&e, &["not both"]);
+}
