@@ -22,11 +22,11 @@ pub const HISTAR100_NAME: &str = "built-in example examples/histar100.toml";
 
 /// An error in a deck, with its location.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {field}{value_part}: {message}", value_part = value.as_ref().map(|v| format!(" = {v}")).unwrap_or_default())]
+#[error("{file}{at}: {field}{value_part}: {message}", at = if *line > 0 { format!(":{line}:{column}") } else { String::new() }, value_part = value.as_ref().map(|v| format!(" = {v}")).unwrap_or_default())]
 pub struct DeckError {
     /// the deck file (or the built-in example's name)
     pub file: String,
-    /// 1-based line
+    /// 1-based line (0 when the file could not be read: no location)
     pub line: usize,
     /// 1-based column
     pub column: usize,
@@ -259,6 +259,13 @@ pub fn parse_deck(src: &str, file: &str, dir: Option<&Path>) -> Result<Package, 
     build(&ctx, raw)
 }
 
+/// Whether `k` is a TOML key as written left of `=` (bare or dotted, maybe quoted).
+fn is_key(k: &str) -> bool {
+    !k.is_empty()
+        && k.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-. \"'".contains(c))
+}
+
 /// What a required field holds, for "missing field" errors.
 fn missing_hint(name: &str) -> String {
     let q = match name {
@@ -274,6 +281,8 @@ fn missing_hint(name: &str) -> String {
         (None, "profile") => "; expected a list of [s, r] points, e.g. profile = [[\"-100 in\", \"48 in\"], [\"100 in\", \"48 in\"]]".into(),
         (None, "transverse_ratio") => "; expected a number in [0, 1], e.g. transverse_ratio = 0.1".into(),
         (None, "dynamic") => "; expected e.g. dynamic = { a = 1.0, b = \"0.01 s/m\" }".into(),
+        (None, "material") => "; expected the name of one of the [materials.NAME] tables".into(),
+        (None, "name") => "; expected a name, e.g. name = \"E\"".into(),
         (None, "cells") => "; expected \"axial\", \"radial\" or \"cross-core\"".into(),
         (None, "top" | "bottom") => "; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")".into(),
         _ => String::new(),
@@ -298,19 +307,35 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
     .iter()
     .any(|p| msg.starts_with(p));
     if !structural {
+        let msg = if msg.is_empty() {
+            "unexpected character"
+        } else {
+            &msg
+        };
         return ctx.err(off, "deck", None, format!("not valid TOML: {msg}"));
     }
-    // the table the error is in: the last header line up to the error's line
+    // the table the error is in: the last table header ([a.b] or [[a.b]]) up to the error's
+    // line (a line of a multi-line array may also start with '[')
     let line_start = src[..off].rfind('\n').map_or(0, |i| i + 1);
     let line_end = src[off..].find('\n').map_or(src.len(), |i| off + i);
     let uncomment = |l: &str| l.split('#').next().unwrap_or("").trim().to_string();
+    let is_header = |l: &str| {
+        let name = l.trim_start_matches('[').trim_end_matches(']').trim();
+        l.starts_with('[')
+            && l.ends_with(']')
+            && !name.is_empty()
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-. \"".contains(c))
+    };
     let header = src[..line_end]
         .lines()
         .map(uncomment)
-        .rfind(|l| l.starts_with('['))
+        .rfind(|l| is_header(l))
         .unwrap_or_default();
     let mut table = header
-        .trim_matches(|c| c == '[' || c == ']')
+        .trim_start_matches('[')
+        .trim_end_matches(']')
         .trim()
         .to_string();
     if header.starts_with("[[") {
@@ -321,25 +346,45 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
         table = format!("{table}[{}]", n.saturating_sub(1));
     }
     let line = &src[line_start..line_end];
-    let key = line
-        .split_once('=')
-        .map(|(k, _)| k.trim())
-        .filter(|k| !k.is_empty() && !k.starts_with('[') && !k.contains('{'))
-        .map(str::to_string);
-    let missing = msg
-        .strip_prefix("missing field `")
-        .and_then(|r| r.split('`').next())
-        .map(str::to_string);
-    let name = if msg.starts_with("missing field") {
-        missing.clone()
-    } else {
-        key
+    let on_header = is_header(&uncomment(line));
+    // `key = value` on the error's line, and whether the error lies inside the value
+    let (key, in_value) = match line.split_once('=') {
+        Some((k, _)) if is_key(k.trim()) => {
+            (Some(k.trim().to_string()), off > line_start + k.len())
+        }
+        _ => (None, false),
     };
-    let field = match (table.is_empty(), name) {
-        (false, Some(n)) => format!("{table}.{n}"),
-        (true, Some(n)) => n,
-        (false, None) => table,
-        (true, None) => "deck".to_string(),
+    let quoted = |prefix: &str| {
+        msg.strip_prefix(prefix)
+            .and_then(|r| r.split('`').next())
+            .map(str::to_string)
+    };
+    let missing = quoted("missing field `");
+    let unknown = quoted("unknown field `");
+    let join = |parts: &[&str]| {
+        parts
+            .iter()
+            .filter(|p| !p.is_empty())
+            .copied()
+            .collect::<Vec<_>>()
+            .join(".")
+    };
+    let k = key.as_deref().unwrap_or("");
+    let field = if on_header && unknown.is_some() {
+        table.clone()
+    } else if let Some(m) = missing.as_ref().or(unknown.as_ref()) {
+        if in_value {
+            join(&[&table, k, m])
+        } else {
+            join(&[&table, m])
+        }
+    } else {
+        join(&[&table, k])
+    };
+    let field = if field.is_empty() {
+        "deck".to_string()
+    } else {
+        field
     };
     let hint = if msg.starts_with("invalid type") && msg.contains("expected a string") {
         "; a dimensioned value is a string with its unit, e.g. \"9 m\", \"2500 psi\"".to_string()

@@ -587,3 +587,33 @@ fn coupon_and_lockup_strain_together() {
     assert_eq!(e.field, "materials.al5052.coupon");
     has(&e, &["not both"]);
 }
+
+#[test]
+fn unknown_key_inside_an_inline_table() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { a = 1.0, bb = \"0.01 s/m\" }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic.bb");
+    has(&e, &["unknown field `bb`", "`constant`"]);
+}
+
+#[test]
+fn misspelt_table_header() {
+    let (e, line) = fails("[limiters.bottom]", "[limiters.botom]");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.botom");
+    has(&e, &["unknown field `botom`", "`bottom`"]);
+}
+
+#[test]
+fn an_unreadable_file_has_no_line() {
+    let e = caskdrop::deck::load_deck(Path::new("/nonexistent/deck.toml")).unwrap_err();
+    assert_eq!(e.line, 0);
+    let shown = e.to_string();
+    assert!(
+        shown.starts_with("/nonexistent/deck.toml: deck: cannot read the file"),
+        "{shown}"
+    );
+}

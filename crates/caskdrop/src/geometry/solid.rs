@@ -55,7 +55,7 @@ pub enum ProfileError {
     #[error("a profile needs at least two [s, r] points, found {0}")]
     TooShort(usize),
     /// s decreases
-    #[error("point {index}: s = {s} m is less than the previous point's s = {prev} m; s must not decrease along the profile")]
+    #[error("point {index}: s = {s:.4} m is less than the previous point's s = {prev:.4} m; s must not decrease along the profile")]
     Decreasing {
         /// index of the point
         index: usize,
@@ -65,7 +65,7 @@ pub enum ProfileError {
         prev: f64,
     },
     /// negative radius
-    #[error("point {index}: radius {r} m is negative; expected r >= 0")]
+    #[error("point {index}: radius {r:.4} m is negative; expected r >= 0")]
     NegativeRadius {
         /// index of the point
         index: usize,
@@ -73,7 +73,7 @@ pub enum ProfileError {
         r: f64,
     },
     /// zero length
-    #[error("the profile has zero length along the axis (all points at s = {0} m)")]
+    #[error("the profile has zero length along the axis (all points at s = {0:.4} m)")]
     ZeroLength(f64),
     /// zero radius everywhere
     #[error("the profile has zero radius everywhere")]
