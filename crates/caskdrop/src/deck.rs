@@ -498,7 +498,39 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         overpack_at,
         "limiters.top",
     )?;
+    if let Some(same) = &top_raw.same_as {
+        return Err(ctx.err(
+            same.span().start,
+            "limiters.top.same_as",
+            Some(format!("\"{}\"", same.get_ref())),
+            "only the bottom limiter may be same_as = \"top\"; describe the top limiter in full",
+        ));
+    }
     let bottom_raw = lims.bottom.get_ref();
+    if let Some(same) = &bottom_raw.same_as {
+        let b = bottom_raw;
+        let others = [
+            ("mass", b.mass.is_some()),
+            ("centroid", b.centroid.is_some()),
+            ("unloading_stiffness", b.unloading_stiffness.is_some()),
+            ("envelope", b.envelope.is_some()),
+            ("backbone", b.backbone.is_some()),
+            ("zones", b.zones.is_some()),
+            ("attachment", b.attachment.is_some()),
+        ];
+        let given: Vec<&str> = others.iter().filter(|(_, g)| *g).map(|(n, _)| *n).collect();
+        if !given.is_empty() {
+            return Err(ctx.err(
+                same.span().start,
+                "limiters.bottom.same_as",
+                Some(format!("\"{}\"", same.get_ref())),
+                format!(
+                    "same_as = \"top\" copies the whole top limiter, but [limiters.bottom] also gives {}; remove same_as and describe the bottom limiter in full, or remove those fields",
+                    given.join(", ")
+                ),
+            ));
+        }
+    }
     let bottom = match &bottom_raw.same_as {
         Some(same) => {
             if same.get_ref() != "top" {
@@ -651,7 +683,19 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
     let at = |n: &str| format!("materials.{name}.{n}");
     let r = m.get_ref();
     let law = match (&r.coupon, &r.lockup_strain) {
-        (Some(c), None) => coupon(ctx, c, &at("coupon"))?,
+        (Some(c), None) => {
+            // the coupon curve fixes the whole shape: analytic parameters would be ignored
+            let extra = [("elastic_strain", &r.elastic_strain), ("lockup_stiffness", &r.lockup_stiffness)];
+            if let Some((n, Some(v))) = extra.iter().find(|(_, v)| v.is_some()) {
+                return Err(ctx.err(
+                    v.span().start,
+                    &at(n),
+                    Some(format!("{}", v.get_ref())),
+                    format!("{n} belongs to the analytic law; with coupon = \"{}\" the coupon curve gives the whole shape: remove {n} or the coupon", c.get_ref()),
+                ));
+            }
+            coupon(ctx, c, &at("coupon"))?
+        }
         (None, Some(lock)) => {
             let lockup = ctx.num(lock, 0.0, 1.0, false, &at("lockup_strain"), "the lock-up strain (paper: 0.6-0.7)")?;
             let el = match &r.elastic_strain {
@@ -689,6 +733,14 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
         "the transverse over axial crush strength of uniaxial honeycomb",
     )?;
     let d = r.dynamic.get_ref();
+    if let (Some(b), None) = (&d.b, &d.a) {
+        return Err(ctx.err(
+            b.span().start,
+            &at("dynamic.b"),
+            Some(format!("\"{}\"", b.get_ref())),
+            "b is the slope of z = a + b v and needs a: expected e.g. dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        ));
+    }
     let dynamic = match (&d.a, &d.constant, &d.table) {
         (Some(a), None, None) => {
             let a = ctx.num(a, 0.0, 100.0, false, &at("dynamic.a"), "the intercept a of z = a + b v")?;

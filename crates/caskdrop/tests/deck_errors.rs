@@ -617,3 +617,63 @@ fn an_unreadable_file_has_no_line() {
         "{shown}"
     );
 }
+
+#[test]
+fn coupon_with_analytic_parameters() {
+    let (e, line) = fails(
+        "lockup_strain = 0.65               # paper: 60-70 %",
+        "coupon = \"c.csv\"",
+    );
+    // elastic_strain (the line above) would be silently ignored
+    assert_eq!(e.line, line - 1);
+    assert_eq!(e.field, "materials.al5052.elastic_strain");
+    has(&e, &["analytic law", "coupon"]);
+}
+
+#[test]
+fn dynamic_slope_without_intercept() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { constant = 1.1, b = \"0.01 s/m\" }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic.b");
+    assert_eq!(e.value.as_deref(), Some("\"0.01 s/m\""));
+    has(&e, &["needs a"]);
+}
+
+#[test]
+fn same_as_with_other_fields() {
+    let (e, line) = fails("same_as = \"top\"", "same_as = \"top\"\nmass = \"1000 lb\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.bottom.same_as");
+    has(&e, &["also gives mass"]);
+}
+
+#[test]
+fn same_as_on_the_top_limiter() {
+    let (e, line) = fails(
+        "mass = \"15000 lb\"",
+        "same_as = \"bottom\"\nmass = \"15000 lb\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.same_as");
+    has(&e, &["only the bottom limiter"]);
+}
+
+#[test]
+fn dynamic_table_and_temperature_table_parse() {
+    let (src, _) = edited(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { table = [[\"0 m/s\", 1.0], [\"44 ft/s\", 1.2]] }",
+    );
+    let p = parse_deck(&src, FILE, None).unwrap();
+    let m = &p.materials[0];
+    // 44 ft/s = 13.4112 m/s; z clamped past the last velocity
+    assert!((m.dynamic.z(13.4112 / 2.0) - 1.1).abs() < 1e-12);
+    assert!((m.dynamic.z(100.0) - 1.2).abs() < 1e-12);
+    // -29 C = 244.15 K
+    assert_eq!(m.temperature_factor.len(), 2);
+    assert!((m.temperature_factor[0].0 - 244.15).abs() < 1e-9);
+    assert!((m.temperature_factor[1].0 - 311.15).abs() < 1e-9);
+}
