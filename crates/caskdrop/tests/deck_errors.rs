@@ -677,3 +677,18 @@ fn dynamic_table_and_temperature_table_parse() {
     assert!((m.temperature_factor[0].0 - 244.15).abs() < 1e-9);
     assert!((m.temperature_factor[1].0 - 311.15).abs() < 1e-9);
 }
+
+#[test]
+fn asymmetric_overpack_through_the_mirrored_bottom_limiter() {
+    // the overpack's -x end is wider than the bottom limiter (same_as = "top") can enclose
+    let (e, line) = fails(
+        "profile = [[\"-101.5625 in\", \"48 in\"], [\"101.5625 in\", \"48 in\"]]",
+        "profile = [[\"-101.5625 in\", \"70 in\"], [\"-90 in\", \"48 in\"], [\"101.5625 in\", \"48 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "overpack.profile");
+    has(
+        &e,
+        &["the overpack pokes through the envelope of limiters.bottom (same as top)"],
+    );
+}
