@@ -169,7 +169,11 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn loc(&self, offset: usize) -> (usize, usize) {
-        let upto = &self.src[..offset.min(self.src.len())];
+        let mut offset = offset.min(self.src.len());
+        while !self.src.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let upto = &self.src[..offset];
         let line = upto.matches('\n').count() + 1;
         let col = upto.rfind('\n').map_or(upto.len(), |i| upto.len() - i - 1) + 1;
         (line, col)
@@ -623,6 +627,14 @@ fn inertia_from_parts(
         let l = b - a;
         let xc = 0.5 * (a + b);
         total += m * (3.0 * r * r + l * l) / 12.0 + m * (xc - cg) * (xc - cg);
+        if !total.is_finite() {
+            return Err(ctx.err(
+                p.radius.span().start,
+                &f("radius"),
+                Some(format!("\"{}\"", p.radius.get_ref())),
+                "the inertia of the parts overflows; check the parts' masses and dimensions",
+            ));
+        }
     }
     Ok(total)
 }
@@ -980,7 +992,18 @@ fn limiter(
     let envelope = solid(ctx, env_raw, &f("envelope"), 1.0)?;
     let (s0, s1) = envelope.s_range();
     let centroid_s = match &r.centroid {
-        Some(c) => ctx.q(c, Quantity::Length, &f("centroid"))?,
+        Some(c) => {
+            let v = ctx.q(c, Quantity::Length, &f("centroid"))?;
+            if v < s0 || v > s1 {
+                return Err(ctx.err(
+                    c.span().start,
+                    &f("centroid"),
+                    Some(format!("\"{}\"", c.get_ref())),
+                    format!("the limiter's centre of mass must lie within its envelope, s from {s0:.4} m to {s1:.4} m (this limiter's frame); expected a length"),
+                ));
+            }
+            v
+        }
         None => 0.5 * (s0 + s1),
     };
     // the overpack in this limiter's frame (s = sign x), cut to the envelope's range

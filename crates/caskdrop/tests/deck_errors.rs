@@ -692,3 +692,30 @@ fn asymmetric_overpack_through_the_mirrored_bottom_limiter() {
         &["the overpack pokes through the envelope of limiters.bottom (same as top)"],
     );
 }
+
+#[test]
+fn limiter_centroid_outside_its_envelope() {
+    let (e, line) = fails("centroid = \"113 in\"", "centroid = \"-113 in\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.centroid");
+    assert_eq!(e.value.as_deref(), Some("\"-113 in\""));
+    // the envelope runs from 81.5625 in = 2.0717 m to 140.510 in = 3.5690 m
+    has(&e, &["within its envelope", "2.0717 m", "3.5690 m"]);
+}
+
+#[test]
+fn inertia_parts_overflowing() {
+    let src = HISTAR100_TOML.replace(
+        "inertia = \"1.443e9 lb in^2\"",
+        "drop_height = \"9 m\"\n[[package.inertia_parts]]\nname = \"body\"\nmass = \"1e30 kg\"\nradius = \"1e200 m\"\nx_min = \"-2 m\"\nx_max = \"2 m\"",
+    );
+    let src = src.replacen("drop_height = \"9 m\"                # 10 CFR", "# ", 1);
+    let e = parse_deck(&src, FILE, None).unwrap_err();
+    let line = src[..src.find("radius = \"1e200").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.inertia_parts[0].radius");
+    has(&e, &["overflows"]);
+}

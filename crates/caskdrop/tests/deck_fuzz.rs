@@ -237,6 +237,19 @@ fn apply(src: &str, e: &Edit) -> String {
     }
 }
 
+/// The example with its inertia given as two cylinders instead of a number.
+fn with_inertia_parts() -> String {
+    HISTAR100_TOML
+        .replace(
+            "inertia = \"1.443e9 lb in^2\"        # transverse, about the CG (assumed, README)\n",
+            "",
+        )
+        .replace(
+            "[acceptance]",
+            "[[package.inertia_parts]]\nname = \"body\"\nmass = \"252000 lb\"\nradius = \"48 in\"\nx_min = \"-101.5625 in\"\nx_max = \"101.5625 in\"\n\n[[package.inertia_parts]]\nname = \"limiter\"\nmass = \"15000 lb\"\nradius = \"64 in\"\nx_min = \"90 in\"\nx_max = \"136 in\"\n\n[acceptance]",
+        )
+}
+
 fn pos(v: f64) -> bool {
     v.is_finite() && v > 0.0
 }
@@ -255,7 +268,12 @@ fn check_valid(p: &Package) -> Result<(), TestCaseError> {
     for l in &p.limiters {
         prop_assert!(pos(l.mass), "limiter mass {}", l.mass);
         prop_assert!(pos(l.unloading_stiffness));
-        prop_assert!(l.centroid_s.is_finite());
+        let (s0, s1) = l.geometry.envelope.s_range();
+        prop_assert!(
+            l.centroid_s >= s0 && l.centroid_s <= s1,
+            "centroid {}",
+            l.centroid_s
+        );
         limiter_mass += l.mass;
         let g = &l.geometry;
         prop_assert!(SolidOfRevolution::new(g.envelope.profile.clone()).is_ok());
@@ -289,8 +307,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
 
     #[test]
-    fn random_edits_never_panic(edits in prop::collection::vec(edit(), 1..4)) {
-        let mut src = HISTAR100_TOML.to_string();
+    fn random_edits_never_panic(edits in prop::collection::vec(edit(), 1..4), parts in any::<bool>()) {
+        let mut src = if parts { with_inertia_parts() } else { HISTAR100_TOML.to_string() };
         for e in &edits {
             src = apply(&src, e);
         }
@@ -329,6 +347,17 @@ proptest! {
             check_valid(&p)?;
         }
     }
+}
+
+#[test]
+fn the_inertia_parts_variant_parses() {
+    let p = parse_deck(&with_inertia_parts(), "parts.toml", None).unwrap();
+    // body: 252000 lb (3 x 48^2 + 203.125^2) / 12; limiter: 15000 lb (3 x 64^2 + 46^2) / 12
+    // + 15000 lb x 113^2 (lb in^2)
+    let body = 252_000.0 * (3.0 * 48.0f64.powi(2) + 203.125f64.powi(2)) / 12.0;
+    let lim = 15_000.0 * ((3.0 * 64.0f64.powi(2) + 46.0f64.powi(2)) / 12.0 + 113.0f64.powi(2));
+    let lb_in2 = 0.453_592_37 * 0.0254 * 0.0254;
+    assert!((p.inertia / lb_in2 - (body + lim)).abs() < 1e-6 * (body + lim));
 }
 
 #[test]
