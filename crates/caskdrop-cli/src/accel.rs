@@ -15,9 +15,9 @@ use caskdrop::units::{parse_quantity, Quantity, G0};
 /// Largest number of points drawn per series (min/max per bucket keeps the peaks).
 const PLOT_POINTS: usize = 4000;
 
-/// Arguments of `caskdrop accel`.
+/// The record and how to read, filter and scale it (shared by `accel` and `compare`).
 #[derive(Debug, Clone, clap::Args)]
-pub struct AccelArgs {
+pub struct RecordArgs {
     /// Accelerogram CSV: a time column then one column per channel, units in the header
     /// (`time [ms], A1 [g], A2 [m/s2]`) or by --time-unit / --accel-unit
     pub file: PathBuf,
@@ -42,6 +42,43 @@ pub struct AccelArgs {
     /// Subtract g from the deceleration in the integrals (sensors along the vertical)
     #[arg(long)]
     pub subtract_g: bool,
+}
+
+impl RecordArgs {
+    /// Read the record and build the analysis options.
+    pub fn load(&self) -> Result<(Accelerogram, AnalysisOptions)> {
+        let filter: FilterSpec = self.filter.parse()?;
+        let scale = parse_scale(&self.scale).with_context(|| format!("--scale {}", self.scale))?;
+        let drop_height = self
+            .height
+            .as_deref()
+            .map(|h| parse_quantity(h, Quantity::Length).with_context(|| format!("--height {h}")))
+            .transpose()?;
+        let import = ImportOptions {
+            time_unit: self.time_unit.clone(),
+            accel_unit: self.accel_unit.clone(),
+            positions: self
+                .positions
+                .iter()
+                .map(|p| parse_position(p))
+                .collect::<Result<_>>()?,
+        };
+        let rec = read_csv(&self.file, &import)?;
+        let opts = AnalysisOptions {
+            filter,
+            scale,
+            drop_height,
+            subtract_gravity: self.subtract_g,
+        };
+        Ok((rec, opts))
+    }
+}
+
+/// Arguments of `caskdrop accel`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct AccelArgs {
+    #[command(flatten)]
+    pub record: RecordArgs,
     /// Design limit for the full-size peak, e.g. "60 g" (flagged in the table, drawn in the plot)
     #[arg(long)]
     pub limit: Option<String>,
@@ -80,34 +117,12 @@ fn parse_position(s: &str) -> Result<(String, f64)> {
 
 /// Run `caskdrop accel`.
 pub fn run(args: &AccelArgs) -> Result<()> {
-    let filter: FilterSpec = args.filter.parse()?;
-    let scale = parse_scale(&args.scale).with_context(|| format!("--scale {}", args.scale))?;
-    let drop_height = args
-        .height
-        .as_deref()
-        .map(|h| parse_quantity(h, Quantity::Length).with_context(|| format!("--height {h}")))
-        .transpose()?;
     let limit = args
         .limit
         .as_deref()
         .map(|l| parse_quantity(l, Quantity::Acceleration).with_context(|| format!("--limit {l}")))
         .transpose()?;
-    let import = ImportOptions {
-        time_unit: args.time_unit.clone(),
-        accel_unit: args.accel_unit.clone(),
-        positions: args
-            .positions
-            .iter()
-            .map(|p| parse_position(p))
-            .collect::<Result<_>>()?,
-    };
-    let rec = read_csv(&args.file, &import)?;
-    let opts = AnalysisOptions {
-        filter,
-        scale,
-        drop_height,
-        subtract_gravity: args.subtract_g,
-    };
+    let (rec, opts) = args.record.load()?;
     let (report, filtered) = analyze(&rec, &opts)?;
     print!("{}", table(&report, limit));
     if let Some(path) = &args.json {
@@ -235,7 +250,7 @@ fn table(r: &AccelReport, limit: Option<f64>) -> String {
 }
 
 /// Min/max decimation to at most about `PLOT_POINTS` points, keeping every bucket's extremes.
-fn decimate(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+pub fn decimate(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
     let n = t.len().min(y.len());
     let bucket = (2 * n).div_ceil(PLOT_POINTS).max(1);
     if bucket <= 1 {

@@ -14,6 +14,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 
 mod accel;
+mod compare;
 
 #[derive(Parser)]
 #[command(
@@ -55,6 +56,9 @@ enum Which {
 enum Command {
     /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
     Accel(accel::AccelArgs),
+    /// Compare a drop-test accelerogram with the prediction for the same case: metrics side by
+    /// side with errors, Sprague-Geers curve errors, SVG overlay
+    Compare(compare::CompareArgs),
     /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
     /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
     Check {
@@ -158,6 +162,7 @@ fn run(cli: Cli) -> Result<()> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
         Command::Accel(a) => accel::run(&a)?,
+        Command::Compare(a) => compare::run(&a, u)?,
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {

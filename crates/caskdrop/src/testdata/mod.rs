@@ -11,6 +11,7 @@
 //! assert!((m.peak / caskdrop::units::G0 - 50.0).abs() < 1.5);
 //! ```
 
+mod against;
 mod analysis;
 mod checks;
 mod compare;
@@ -20,6 +21,7 @@ mod metrics;
 mod record;
 mod synthetic;
 
+pub use against::{compare_with_prediction, predicted_reading, CompareError, TestComparison};
 pub use analysis::{analyze, AccelReport, AnalysisOptions, ChannelReport, VelocityCheck};
 pub use checks::{
     check_time, median_step, saturation_warning, uniformity_warning, GAP_FACTOR, JITTER_TOLERANCE,

@@ -1,0 +1,185 @@
+//! `caskdrop compare`: a drop-test accelerogram against caskdrop's prediction for the same case,
+//! metrics side by side with their errors, a curve-shape measure and an SVG overlay.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use caskdrop::deck::{builtin_example, load_deck};
+use caskdrop::dynamics::Model;
+use caskdrop::pipeline::{run_drop, DropOptions};
+use caskdrop::plot::{LinePlot, Series};
+use caskdrop::report::fd::inferred_note;
+use caskdrop::report::table::{f, Table};
+use caskdrop::testdata::{compare_with_prediction, TestComparison};
+use caskdrop::units::{UnitSystem, G0};
+
+use crate::accel::{decimate, RecordArgs};
+
+/// Arguments of `caskdrop compare`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub record: RecordArgs,
+    /// Input deck of the full-size package (TOML); the built-in example when omitted
+    #[arg(long)]
+    pub deck: Option<PathBuf>,
+    /// Drop angle of the test, deg (0 = side, 90 = end)
+    #[arg(long, allow_hyphen_values = true)]
+    pub theta: f64,
+    /// Channel to compare (default: the CG fit when positions are known, else the first)
+    #[arg(long)]
+    pub channel: Option<String>,
+    /// Slapdown model: paper or planar
+    #[arg(long, default_value = "paper")]
+    pub model: String,
+    /// Friction at the target: none, stick, mu=0.3
+    #[arg(long, default_value = "none")]
+    pub friction: String,
+    /// Write the overlay of measured and predicted deceleration (full size) to this SVG file
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Write the comparison as JSON (SI units) to this file
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+/// Run `caskdrop compare`.
+pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
+    let (rec, opts) = args.record.load()?;
+    let full = match &args.deck {
+        Some(p) => load_deck(p)?,
+        None => builtin_example()?,
+    };
+    // the article as tested: the replica at the record's scale, the deck's drop height unless
+    // --height says otherwise
+    let mut tested = if opts.scale == 1.0 {
+        full.clone()
+    } else {
+        full.scaled(opts.scale)
+    };
+    if let Some(h) = opts.drop_height {
+        tested.drop_height = h;
+    }
+    let mut opts = opts;
+    opts.drop_height = Some(tested.drop_height);
+    let o = DropOptions {
+        model: match args.model.as_str() {
+            "paper" => Model::Paper,
+            "planar" => Model::Planar,
+            m => anyhow::bail!("--model {m}: expected paper or planar"),
+        },
+        friction: crate::parse_friction(&args.friction)?,
+        ..DropOptions::default()
+    };
+    let (r, _) = run_drop(&tested, args.theta, &o)?;
+    let c = compare_with_prediction(&rec, &opts, args.channel.as_deref(), &r)?;
+    let mut t = table(&c, u);
+    t.title = format!(
+        "caskdrop compare: {} against {} at theta = {} deg ({:?} model)",
+        c.source, full.name, args.theta, o.model
+    );
+    if let Some(n) = inferred_note(&full) {
+        t.note(n);
+    }
+    println!("{}", t.to_text());
+    if let Some(path) = &args.json {
+        std::fs::write(path, serde_json::to_string_pretty(&c)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("JSON written to {}", path.display());
+    }
+    if let Some(path) = &args.svg {
+        std::fs::write(path, overlay(&c)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("SVG written to {}", path.display());
+    }
+    Ok(())
+}
+
+/// Metrics side by side with the errors of the prediction against the measurement.
+pub fn table(c: &TestComparison, u: UnitSystem) -> Table {
+    let lu = u.length_unit();
+    let vu = u.velocity_unit();
+    let mut t = Table::new(
+        "",
+        &["quantity (full size)", "measured", "predicted", "error"],
+    );
+    let err = |p: f64, m: f64| format!("{:+.1} %", (p / m - 1.0) * 100.0);
+    let (m, p) = (&c.measured, &c.predicted);
+    t.row(vec![
+        "peak deceleration [g]".into(),
+        f(m.peak / G0, 2),
+        f(p.peak / G0, 2),
+        err(p.peak, m.peak),
+    ]);
+    t.row(vec![
+        "time of peak from pulse start [ms]".into(),
+        f((m.time_of_peak - m.start) * 1e3, 2),
+        f((p.time_of_peak - p.start) * 1e3, 2),
+        err(p.time_of_peak - p.start, m.time_of_peak - m.start),
+    ]);
+    t.row(vec![
+        "duration, edge lines [ms]".into(),
+        f(m.duration * 1e3, 2),
+        f(p.duration * 1e3, 2),
+        err(p.duration, m.duration),
+    ]);
+    t.row(vec![
+        "width at 10 % of peak [ms]".into(),
+        f(m.width_10 * 1e3, 2),
+        f(p.width_10 * 1e3, 2),
+        err(p.width_10, m.width_10),
+    ]);
+    t.row(vec![
+        format!("velocity change [{vu}]"),
+        f(u.velocity(m.delta_v), 3),
+        f(u.velocity(p.delta_v), 3),
+        err(p.delta_v, m.delta_v),
+    ]);
+    t.row(vec![
+        format!("crush by double integration [{lu}]"),
+        f(u.length(m.max_crush), 3),
+        f(u.length(p.max_crush), 3),
+        err(p.max_crush, m.max_crush),
+    ]);
+    t.note(format!(
+        "Sprague-Geers: magnitude {:+.3}, phase {:.3}, combined {:.3} (0 = identical), over {} points",
+        c.curve.magnitude, c.curve.phase, c.curve.combined, c.curve.n_points
+    ));
+    t.note(format!(
+        "channel {}{}; filter {} applied to both; scale s = {}: full size = acceleration x s, time / s, crush / s; aligned at the pulse starts",
+        c.channel,
+        c.position_m.map_or(String::new(), |x| format!(" at x = {x:.3} m from the CG")),
+        c.filter,
+        c.scale
+    ));
+    t.note("predicted: the accelerometer reading (specific force, deceleration + 1 g) of the rigid body at the channel's position");
+    for w in &c.warnings {
+        t.note(format!("WARNING: {w}"));
+    }
+    t
+}
+
+/// SVG overlay of the two full-size histories.
+pub fn overlay(c: &TestComparison) -> Result<String> {
+    let (mt, ma): (Vec<f64>, Vec<f64>) = c
+        .measured_history
+        .iter()
+        .map(|&(t, a)| (t * 1e3, a))
+        .unzip();
+    let (pt, pa): (Vec<f64>, Vec<f64>) = c
+        .predicted_history
+        .iter()
+        .map(|&(t, a)| (t * 1e3, a))
+        .unzip();
+    let plot = LinePlot::new(
+        format!(
+            "{}: {} vs caskdrop, full size (s = {})",
+            c.source, c.channel, c.scale
+        ),
+        "time from pulse start, full size [ms]",
+        "deceleration, full size [g]",
+    )
+    .with_series(Series::new("measured (filtered)", decimate(&mt, &ma)))
+    .with_series(Series::new("caskdrop (same filter)", decimate(&pt, &pa)).dashed());
+    Ok(plot.to_svg()?)
+}
