@@ -94,122 +94,160 @@ impl InterfaceAreas {
 /// Accumulator of truncated powers c (d - a)_+^n, n = 0, 1, 2, on the grid d_k = k delta,
 /// exact at the nodes: with b the first node at or after a and e = d_b - a,
 /// (d_k - a)^2 = e^2 + 2 e (k - b) delta + (k - b)^2 delta^2 for k >= b, so each term is three
-/// deposits at node b and three running sums recover all values in one pass.
+/// deposits at node b and three running sums recover all values in one pass. It holds several
+/// channels (zone areas, weighted areas, moments) side by side, so that a knot's node and offset
+/// are computed once for all of them.
 struct PowGrid {
     delta: f64,
+    nodes: usize,
+    channels: usize,
     c0: Vec<f64>,
     c1: Vec<f64>,
     c2: Vec<f64>,
 }
 
+/// Weights of one deposit per channel: (channel, weight).
+type Weights = [(usize, f64); 4];
+
 impl PowGrid {
-    fn new(nodes: usize, delta: f64) -> Self {
+    fn new(nodes: usize, channels: usize, delta: f64) -> Self {
         PowGrid {
             delta,
-            c0: vec![0.0; nodes],
-            c1: vec![0.0; nodes],
-            c2: vec![0.0; nodes],
+            nodes,
+            channels,
+            c0: vec![0.0; nodes * channels],
+            c1: vec![0.0; nodes * channels],
+            c2: vec![0.0; nodes * channels],
         }
     }
     /// First node index with d_k >= a (clamped at 0), or None beyond the grid.
+    #[inline]
     fn first_node(&self, a: f64) -> Option<usize> {
-        let b = if a <= 0.0 {
+        let x = a / self.delta;
+        let b = if x <= 0.0 {
             0
         } else {
-            (a / self.delta).ceil() as usize
+            let b = x as usize;
+            if (b as f64) < x {
+                b + 1
+            } else {
+                b
+            }
         };
-        (b < self.c0.len()).then_some(b)
+        (b < self.nodes).then_some(b)
     }
-    /// c (d - a)_+^0 (a step).
-    fn step(&mut self, a: f64, c: f64) {
+    /// c (d - a)_+^0 (a step), times each channel's weight.
+    fn step(&mut self, a: f64, c: f64, ws: &Weights) {
         if let Some(b) = self.first_node(a) {
-            self.c0[b] += c;
+            let i = b * self.channels;
+            for &(ch, w) in ws {
+                self.c0[i + ch] += c * w;
+            }
         }
     }
-    /// c (d - a)_+ (a ramp).
-    fn ramp(&mut self, a: f64, c: f64) {
-        if let Some(b) = self.first_node(a) {
-            let e = b as f64 * self.delta - a;
-            self.c0[b] += c * e;
-            self.c1[b] += c * self.delta;
-        }
-    }
-    /// c (d - a)_+^2.
-    fn quad(&mut self, a: f64, c: f64) {
+    /// c (d - a)_+ (a ramp), times each channel's weight.
+    fn ramp(&mut self, a: f64, c: f64, ws: &Weights) {
         if let Some(b) = self.first_node(a) {
             let e = b as f64 * self.delta - a;
-            self.c0[b] += c * e * e;
-            self.c1[b] += 2.0 * c * e * self.delta;
-            self.c2[b] += c * self.delta * self.delta;
+            let (k0, k1) = (c * e, c * self.delta);
+            let i = b * self.channels;
+            for &(ch, w) in ws {
+                self.c0[i + ch] += k0 * w;
+                self.c1[i + ch] += k1 * w;
+            }
         }
     }
-    /// Weight w spread as a linear ramp from 0 at d = lo to w at d = hi (the measure of a segment
-    /// on which h is linear from lo to hi).
-    fn linear(&mut self, lo: f64, hi: f64, w: f64) {
+    /// c (d - a)_+^2, times each channel's weight.
+    fn quad(&mut self, a: f64, c: f64, ws: &Weights) {
+        if let Some(b) = self.first_node(a) {
+            let e = b as f64 * self.delta - a;
+            let (k0, k1, k2) = (
+                c * e * e,
+                2.0 * c * e * self.delta,
+                c * self.delta * self.delta,
+            );
+            let i = b * self.channels;
+            for &(ch, w) in ws {
+                self.c0[i + ch] += k0 * w;
+                self.c1[i + ch] += k1 * w;
+                self.c2[i + ch] += k2 * w;
+            }
+        }
+    }
+    /// Weights spread as a linear ramp from 0 at d = lo to full at d = hi (the measure of a
+    /// segment on which h is linear from lo to hi).
+    fn linear(&mut self, lo: f64, hi: f64, ws: &Weights) {
         let h = hi - lo;
         if h <= 1e-9 * self.delta {
-            self.step(lo, w);
+            self.step(lo, 1.0, ws);
         } else {
-            self.ramp(lo, w / h);
-            self.ramp(hi, -w / h);
+            self.ramp(lo, 1.0 / h, ws);
+            self.ramp(hi, -1.0 / h, ws);
         }
     }
-    /// Weight w times the fraction of a triangle on which the linear h is <= d, vertices at
+    /// Weights times the fraction of a triangle on which the linear h is <= d, vertices at
     /// heights h1 <= h2 <= h3 (sorted here): a piecewise quadratic in d,
     /// F = [(d-h1)_+^2 / (a H) - (d-h2)_+^2 H / (a b H) + (d-h3)_+^2 / (b H)], a = h2 - h1,
     /// b = h3 - h2, H = a + b, with its limits when a or b vanish.
-    fn triangle(&mut self, mut h: [f64; 3], w: f64) {
-        h.sort_by(f64::total_cmp);
+    fn triangle(&mut self, mut h: [f64; 3], ws: &Weights) {
+        if h[0] > h[1] {
+            h.swap(0, 1);
+        }
+        if h[1] > h[2] {
+            h.swap(1, 2);
+        }
+        if h[0] > h[1] {
+            h.swap(0, 1);
+        }
         let [h1, h2, h3] = h;
         let big = h3 - h1;
         if big <= 1e-9 * self.delta {
-            self.step(h1, w);
+            self.step(h1, 1.0, ws);
             return;
         }
         let (a, b) = (h2 - h1, h3 - h2);
         let tiny = 1e-4 * big;
         if a <= tiny {
-            self.ramp(h1, 2.0 * w / big);
-            self.quad(h1, -w / (big * big));
-            self.quad(h3, w / (big * big));
+            self.ramp(h1, 2.0 / big, ws);
+            self.quad(h1, -1.0 / (big * big), ws);
+            self.quad(h3, 1.0 / (big * big), ws);
         } else if b <= tiny {
-            self.quad(h1, w / (big * big));
-            self.quad(h3, -w / (big * big));
-            self.ramp(h3, -2.0 * w / big);
+            self.quad(h1, 1.0 / (big * big), ws);
+            self.quad(h3, -1.0 / (big * big), ws);
+            self.ramp(h3, -2.0 / big, ws);
         } else {
-            self.quad(h1, w / (a * big));
-            self.quad(h2, -w / (a * b));
-            self.quad(h3, w / (b * big));
+            self.quad(h1, 1.0 / (a * big), ws);
+            self.quad(h2, -1.0 / (a * b), ws);
+            self.quad(h3, 1.0 / (b * big), ws);
         }
     }
-    /// Values at the nodes.
-    fn values(&self) -> Vec<f64> {
-        let n = self.c0.len();
-        let mut out = Vec::with_capacity(n);
+    /// Values of channel `ch` at the nodes.
+    fn values(&self, ch: usize) -> Vec<f64> {
+        let mut out = Vec::with_capacity(self.nodes);
         // running sums: p0 = sum c0, p1 = sum c1, lin = sum c1 (k - b), p2 = sum c2,
         // l2 = sum c2 (k - b), q2 = sum c2 (k - b)^2
         let (mut p0, mut p1, mut lin, mut p2, mut l2, mut q2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for k in 0..n {
+        for k in 0..self.nodes {
             if k > 0 {
                 lin += p1;
                 q2 += 2.0 * l2 + p2;
                 l2 += p2;
             }
-            p0 += self.c0[k];
-            p1 += self.c1[k];
-            p2 += self.c2[k];
+            let i = k * self.channels + ch;
+            p0 += self.c0[i];
+            p1 += self.c1[i];
+            p2 += self.c2[i];
             out.push(p0 + lin + q2);
         }
         out
     }
 }
 
-/// Accumulators for one interface: per zone area and weighted area, moment and plateau force.
+/// Accumulators for one interface: per zone area and weighted area, moment and plateau force,
+/// as channels z, nz + z, 2 nz and 2 nz + 1 of one grid.
 struct Accum {
-    area: Vec<PowGrid>,
-    weighted: Vec<PowGrid>,
-    moment: PowGrid,
-    plateau: PowGrid,
+    zones: usize,
+    grid: PowGrid,
 }
 
 /// What one piece of footprint carries, per unit of its measure.
@@ -223,48 +261,54 @@ struct Carried {
 
 impl Accum {
     fn new(zones: usize, nodes: usize, delta: f64) -> Self {
-        let g = || PowGrid::new(nodes, delta);
         Accum {
-            area: (0..zones).map(|_| g()).collect(),
-            weighted: (0..zones).map(|_| g()).collect(),
-            moment: g(),
-            plateau: g(),
+            zones,
+            grid: PowGrid::new(nodes, 2 * zones + 2, delta),
         }
     }
-    fn each(&mut self, c: Carried, da: f64, mut f: impl FnMut(&mut PowGrid, f64)) {
-        f(&mut self.area[c.zone], da);
-        f(&mut self.weighted[c.zone], da * c.factor);
-        f(&mut self.plateau, da * c.factor * c.strength);
-        f(&mut self.moment, da * c.factor * c.strength * c.u);
+    fn weights(&self, c: Carried, da: f64) -> Weights {
+        let nz = self.zones;
+        let fw = da * c.factor;
+        [
+            (c.zone, da),
+            (nz + c.zone, fw),
+            (2 * nz, fw * c.strength * c.u),
+            (2 * nz + 1, fw * c.strength),
+        ]
     }
     fn segment(&mut self, lo: f64, hi: f64, da: f64, col: &Column, u: f64) {
         let Some(zone) = col.zone else { return };
-        let c = Carried {
-            zone,
-            factor: col.factor,
-            strength: col.strength,
-            u,
-        };
-        self.each(c, da, |g, w| g.linear(lo, hi, w));
+        let ws = self.weights(
+            Carried {
+                zone,
+                factor: col.factor,
+                strength: col.strength,
+                u,
+            },
+            da,
+        );
+        self.grid.linear(lo, hi, &ws);
     }
     fn triangle(&mut self, cols: [&Column; 3], us: [f64; 3], da: f64) {
         let Some(zone) = cols[0].zone else { return };
-        let c = Carried {
-            zone,
-            factor: (cols[0].factor + cols[1].factor + cols[2].factor) / 3.0,
-            strength: cols[0].strength,
-            u: (us[0] + us[1] + us[2]) / 3.0,
-        };
-        let h = [cols[0].h, cols[1].h, cols[2].h];
-        self.each(c, da, |g, w| g.triangle(h, w));
+        let ws = self.weights(
+            Carried {
+                zone,
+                factor: (cols[0].factor + cols[1].factor + cols[2].factor) / 3.0,
+                strength: cols[0].strength,
+                u: (us[0] + us[1] + us[2]) / 3.0,
+            },
+            da,
+        );
+        self.grid.triangle([cols[0].h, cols[1].h, cols[2].h], &ws);
     }
     fn finish(self, delta: f64) -> InterfaceAreas {
-        let nodes = self.moment.c0.len();
-        let mut out = InterfaceAreas::zeros(self.area.len(), nodes, delta);
-        out.area = self.area.iter().map(PowGrid::values).collect();
-        out.weighted = self.weighted.iter().map(PowGrid::values).collect();
-        out.moment_u = self.moment.values();
-        out.plateau_force = self.plateau.values();
+        let nz = self.zones;
+        let mut out = InterfaceAreas::zeros(nz, self.grid.nodes, delta);
+        out.area = (0..nz).map(|z| self.grid.values(z)).collect();
+        out.weighted = (0..nz).map(|z| self.grid.values(nz + z)).collect();
+        out.moment_u = self.grid.values(2 * nz);
+        out.plateau_force = self.grid.values(2 * nz + 1);
         out
     }
 }
@@ -337,6 +381,8 @@ pub fn interpenetration(
     let inward = 1e-7 * scale;
     let r_max = envelope.max_radius();
 
+    let env_prep = envelope.prepare(o);
+    let core_prep = core.prepare(o);
     let mut breaks: Vec<f64> = envelope.profile.iter().map(|p| p.0 * o.cos).collect();
     for part in &core.parts {
         breaks.extend(part.profile.iter().map(|p| p.0 * o.cos));
@@ -361,7 +407,7 @@ pub fn interpenetration(
         nodes,
         delta,
         |u, v| {
-            let Some((t, sid)) = envelope.column_exit_surface(o, u, v) else {
+            let Some((t, sid)) = env_prep.exit(u, v) else {
                 return MISS;
             };
             let (s, y, z) = o.point(u, v, t - inward);
@@ -393,7 +439,7 @@ pub fn interpenetration(
         nodes,
         delta,
         |u, v| {
-            let Some((t, sid)) = core.column_exit_surface(o, u, v) else {
+            let Some((t, sid)) = core_prep.exit(u, v) else {
                 return MISS;
             };
             let (s, y, z) = o.point(u, v, t + inward);

@@ -411,3 +411,177 @@ mod tests {
         assert!(c.clipped_below(3.0).is_none());
     }
 }
+
+/// A solid prepared for many column queries at one orientation: the segment and face constants
+/// that do not depend on the column are computed once ([`SolidOfRevolution::column_exit_surface`]
+/// gives the same answers, slower).
+#[derive(Debug, Clone)]
+pub struct PreparedSolid {
+    o: Orientation,
+    inv_sin: f64,
+    eps: f64,
+    faces: Vec<(f64, f64, f64, u32)>,
+    segs: Vec<PreparedSegment>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PreparedSegment {
+    sa: f64,
+    sb: f64,
+    ra: f64,
+    m: f64,
+    gamma: f64,
+    qa: f64,
+    id: u32,
+}
+
+impl SolidOfRevolution {
+    /// Prepare the solid for column queries at orientation `o`.
+    pub fn prepare(&self, o: Orientation) -> PreparedSolid {
+        let n = self.profile.len();
+        let eps = 1e-12 * (1.0 + self.max_radius() + self.s_range().1.abs());
+        let mut faces = vec![
+            (self.profile[0].0, 0.0, self.profile[0].1, 0u32),
+            (self.profile[n - 1].0, 0.0, self.profile[n - 1].1, 1u32),
+        ];
+        let mut segs = Vec::new();
+        for (k, w) in self.profile.windows(2).enumerate() {
+            let ((sa, ra), (sb, rb)) = (w[0], w[1]);
+            let id = 2 + k as u32;
+            if sb <= sa {
+                faces.push((sa, ra.min(rb), ra.max(rb), id));
+                continue;
+            }
+            let m = (rb - ra) / (sb - sa);
+            let gamma = m * o.sin;
+            segs.push(PreparedSegment {
+                sa,
+                sb,
+                ra,
+                m,
+                gamma,
+                qa: o.cos * o.cos - gamma * gamma,
+                id,
+            });
+        }
+        if o.sin.abs() < 1e-15 {
+            faces.clear();
+        }
+        PreparedSolid {
+            o,
+            inv_sin: if o.sin.abs() < 1e-15 {
+                0.0
+            } else {
+                1.0 / o.sin
+            },
+            eps,
+            faces,
+            segs,
+        }
+    }
+}
+
+impl PreparedSolid {
+    /// Depth and surface id of the column's exit (see [`SolidOfRevolution::column_exit_surface`]).
+    #[inline]
+    pub fn exit(&self, u: f64, v: f64) -> Option<(f64, u32)> {
+        let o = self.o;
+        let (ucos, z0) = (u * o.cos, u * o.sin);
+        let eps = self.eps;
+        let v2 = v * v;
+        let mut best = f64::NEG_INFINITY;
+        let mut id = 0u32;
+        for &(sf, lo, hi, fid) in &self.faces {
+            let t = (sf - ucos) * self.inv_sin;
+            if t <= best {
+                continue;
+            }
+            let z = z0 - o.cos * t;
+            let r = (z * z + v2).sqrt();
+            if r >= lo - eps && r <= hi + eps {
+                best = t;
+                id = fid;
+            }
+        }
+        for g in &self.segs {
+            let beta = g.ra + g.m * (ucos - g.sa);
+            let qb = 2.0 * (-z0 * o.cos - beta * g.gamma);
+            let qc = z0 * z0 + v2 - beta * beta;
+            for t in quadratic_roots(g.qa, qb, qc).into_iter().flatten() {
+                if t <= best {
+                    continue;
+                }
+                let s = ucos + t * o.sin;
+                if s >= g.sa - eps && s <= g.sb + eps && beta + g.gamma * t >= -eps {
+                    best = t;
+                    id = g.id;
+                }
+            }
+        }
+        best.is_finite().then_some((best, id))
+    }
+}
+
+/// A rigid core prepared for column queries at one orientation.
+#[derive(Debug, Clone)]
+pub struct PreparedCore {
+    parts: Vec<PreparedSolid>,
+}
+
+impl RigidCore {
+    /// Prepare every part for column queries at orientation `o`.
+    pub fn prepare(&self, o: Orientation) -> PreparedCore {
+        PreparedCore {
+            parts: self.parts.iter().map(|p| p.prepare(o)).collect(),
+        }
+    }
+}
+
+impl PreparedCore {
+    /// Exit of the union (see [`RigidCore::column_exit_surface`]).
+    #[inline]
+    pub fn exit(&self, u: f64, v: f64) -> Option<(f64, u32)> {
+        let mut best: Option<(f64, u32)> = None;
+        for (i, p) in self.parts.iter().enumerate() {
+            if let Some((t, id)) = p.exit(u, v) {
+                if best.is_none_or(|(b, _)| t > b) {
+                    best = Some((t, i as u32 * 1024 + id));
+                }
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod prepared_tests {
+    use super::*;
+
+    #[test]
+    fn prepared_queries_match_the_direct_ones() {
+        let env =
+            SolidOfRevolution::new(vec![(0.5, 1.0), (1.5, 1.0), (1.8, 0.7), (1.8, 0.2)]).unwrap();
+        for th in [0.0f64, 10.0, 45.0, 67.5, 90.0, -20.0] {
+            let o = Orientation::new(th.to_radians());
+            let p = env.prepare(o);
+            for i in 0..40 {
+                for j in 0..20 {
+                    let (u, v) = (-1.0 + 0.08 * i as f64, 0.06 * j as f64);
+                    let a = env.column_exit_surface(o, u, v);
+                    let b = p.exit(u, v);
+                    match (a, b) {
+                        (None, None) => {}
+                        (Some((ta, ia)), Some((tb, ib))) => {
+                            assert!(
+                                (ta - tb).abs() < 1e-12,
+                                "theta {th} u {u} v {v}: {ta} vs {tb}"
+                            );
+                            assert_eq!(ia, ib);
+                        }
+                        _ => panic!("theta {th} u {u} v {v}: {a:?} vs {b:?}"),
+                    }
+                }
+            }
+        }
+    }
+}
