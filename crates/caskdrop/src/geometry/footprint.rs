@@ -397,70 +397,39 @@ pub fn interpenetration(
             );
         }
     }
-    let external = height_field_areas(
-        envelope,
-        &breaks,
-        res,
-        o,
-        d_max,
-        zones.len(),
-        nodes,
-        delta,
-        |u, v| {
-            let Some((t, sid)) = env_prep.exit(u, v) else {
-                return MISS;
-            };
-            let (s, y, z) = o.point(u, v, t - inward);
-            let c = classify(
-                zones,
-                core,
-                envelope,
-                o,
-                s,
-                y,
-                z,
-                env_support - t,
-                Interface::External,
-            );
-            Column {
-                id: with_surface(c.id, sid),
-                ..c
-            }
-        },
-        r_max,
-    );
-    let internal = height_field_areas(
-        envelope,
-        &breaks,
-        res,
-        o,
-        d_max,
-        zones.len(),
-        nodes,
-        delta,
-        |u, v| {
-            let Some((t, sid)) = core_prep.exit(u, v) else {
-                return MISS;
-            };
-            let (s, y, z) = o.point(u, v, t + inward);
-            let c = classify(
-                zones,
-                core,
-                envelope,
-                o,
-                s,
-                y,
-                z,
-                core_support - t,
-                Interface::Internal,
-            );
-            Column {
-                id: with_surface(c.id, sid),
-                ..c
-            }
-        },
-        r_max,
-    );
+    // a column of each interface: the exit of its solid, the honeycomb just inside the envelope
+    // (external) or just below the core (internal), classified
+    let column = |side: Interface, u: f64, v: f64| {
+        let (hit, support, step) = match side {
+            Interface::External => (env_prep.exit(u, v), env_support, -inward),
+            Interface::Internal => (core_prep.exit(u, v), core_support, inward),
+        };
+        let Some((t, sid)) = hit else {
+            return MISS;
+        };
+        let (s, y, z) = o.point(u, v, t + step);
+        let c = classify(zones, core, envelope, o, s, y, z, support - t, side);
+        Column {
+            id: with_surface(c.id, sid),
+            ..c
+        }
+    };
+    let areas = |side: Interface| {
+        height_field_areas(
+            envelope,
+            &breaks,
+            res,
+            o,
+            d_max,
+            zones.len(),
+            nodes,
+            delta,
+            |u, v| column(side, u, v),
+            r_max,
+        )
+    };
+    let external = areas(Interface::External);
+    let internal = areas(Interface::Internal);
     Interpenetration {
         external,
         internal,
