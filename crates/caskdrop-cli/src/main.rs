@@ -14,6 +14,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 
 mod accel;
+mod validate;
 
 #[derive(Parser)]
 #[command(
@@ -55,6 +56,12 @@ enum Which {
 enum Command {
     /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
     Accel(accel::AccelArgs),
+    /// Run the drop tests of Table 1 on the test article and compare with the measurements and
+    /// the paper's predictions (paper section 6)
+    Validate(validate::ValidateArgs),
+    /// Fit deck parameters (zone crush strengths, dynamic multiplier, lock-up strain) to measured
+    /// drop tests by least squares and write the calibrated deck
+    Calibrate(validate::CalibrateArgs),
     /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
     /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
     Check {
@@ -154,6 +161,8 @@ fn run(cli: Cli) -> Result<()> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
         Command::Accel(a) => accel::run(&a)?,
+        Command::Validate(a) => validate::run_validate(&a)?,
+        Command::Calibrate(a) => validate::run_calibrate(&a)?,
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {

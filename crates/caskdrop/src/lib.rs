@@ -34,3 +34,4 @@ pub mod plot;
 pub mod report;
 pub mod testdata;
 pub mod units;
+pub mod validation;

@@ -1,0 +1,221 @@
+//! `caskdrop validate` and `caskdrop calibrate`: argument parsing and output only; the work is
+//! `caskdrop::validation`.
+
+use anyhow::{bail, Context, Result};
+use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
+use caskdrop::dynamics::Model;
+use caskdrop::package::Package;
+use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
+use caskdrop::validation::deck_edit::calibrated_deck;
+use caskdrop::validation::report::{similitude, validate};
+use caskdrop::validation::tests_file::TestsFile;
+use clap::{Args, ValueEnum};
+use std::path::{Path, PathBuf};
+
+/// Slapdown model.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ModelArg {
+    /// the paper's three-step model (section 6)
+    Paper,
+    /// the planar rigid-body model
+    Planar,
+}
+
+impl From<ModelArg> for Model {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Paper => Model::Paper,
+            ModelArg::Planar => Model::Planar,
+        }
+    }
+}
+
+/// `caskdrop validate`.
+#[derive(Args)]
+pub struct ValidateArgs {
+    /// input deck (TOML); the built-in example when omitted
+    deck: Option<PathBuf>,
+    /// measured tests (JSON like data/table1.json); the built-in Table 1 when omitted
+    #[arg(long)]
+    tests: Option<PathBuf>,
+    /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
+    #[arg(long, value_enum, default_value = "paper")]
+    model: ModelArg,
+    /// also run every test at full size and compare with the scaled-up test article
+    #[arg(long)]
+    similitude: bool,
+    /// write validation.csv, validation.json and validation.md here
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// `caskdrop calibrate`.
+#[derive(Args)]
+pub struct CalibrateArgs {
+    /// input deck (TOML) whose parameters are fitted
+    deck: PathBuf,
+    /// measured tests (JSON like data/table1.json); the built-in Table 1 when omitted
+    #[arg(long)]
+    tests: Option<PathBuf>,
+    /// parameters to fit, comma-separated: zone.E, zone.K, zone.S (zone crush strengths, both
+    /// limiters), dynamic.a, dynamic.b (or MATERIAL.dynamic.b), lockup_strain
+    #[arg(long, value_delimiter = ',', required = true)]
+    fit: Vec<String>,
+    /// cases fitted, comma-separated (default: all of Table 1, A,B,C,D1,D2)
+    #[arg(long, value_delimiter = ',')]
+    cases: Vec<String>,
+    /// weights of the quantities in the cost
+    #[arg(long, default_value = "decel=1,crush=1,duration=0.5")]
+    weights: String,
+    /// tie a parameter to another: K=S makes zone K follow zone S (keeping their start ratio);
+    /// repeatable
+    #[arg(long)]
+    tie: Vec<String>,
+    /// slapdown model
+    #[arg(long, value_enum, default_value = "paper")]
+    model: ModelArg,
+    /// write the calibrated deck here (comments and layout kept)
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// write the report tables (calibration.md, calibration.json) here
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+fn load_deck_text(deck: &Option<PathBuf>) -> Result<(Package, String, String)> {
+    match deck {
+        Some(path) => {
+            let src = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            let name = path.display().to_string();
+            let p = parse_deck(&src, &name, path.parent())?;
+            Ok((p, src, name))
+        }
+        None => Ok((
+            parse_deck(HISTAR100_TOML, HISTAR100_NAME, None)?,
+            HISTAR100_TOML.to_string(),
+            HISTAR100_NAME.to_string(),
+        )),
+    }
+}
+
+fn load_tests(tests: &Option<PathBuf>) -> Result<TestsFile> {
+    Ok(match tests {
+        Some(p) => TestsFile::load(p)?,
+        None => TestsFile::builtin()?,
+    })
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Run `caskdrop validate`.
+pub fn run_validate(a: &ValidateArgs) -> Result<()> {
+    let (p, _, _) = load_deck_text(&a.deck)?;
+    let tests = load_tests(&a.tests)?;
+    let rep = validate(&p, &tests, a.model.into())?;
+    let t = rep.table();
+    println!("{}", t.to_text());
+    let sim = if a.similitude {
+        let (rows, st) = similitude(&p, &tests, a.model.into())?;
+        println!("{}", st.to_text());
+        Some((rows, st))
+    } else {
+        None
+    };
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        write(&dir.join("validation.csv"), &t.to_csv())?;
+        let mut md = t.to_markdown();
+        md.push('\n');
+        md.push_str(&rep.summary_table().to_markdown());
+        let mut json = serde_json::json!({ "validation": rep });
+        if let Some((rows, st)) = &sim {
+            md.push('\n');
+            md.push_str(&st.to_markdown());
+            write(&dir.join("similitude.csv"), &st.to_csv())?;
+            json["similitude"] = serde_json::to_value(rows)?;
+        }
+        write(&dir.join("validation.md"), &md)?;
+        write(
+            &dir.join("validation.json"),
+            &serde_json::to_string_pretty(&json)?,
+        )?;
+        println!(
+            "wrote {}/validation.csv, validation.json, validation.md",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// Run `caskdrop calibrate`.
+pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
+    let (p, src, name) = load_deck_text(&Some(a.deck.clone()))?;
+    let tests = load_tests(&a.tests)?;
+    let spec = CalibrationSpec {
+        fit: a.fit.clone(),
+        ties: a.tie.clone(),
+        weights: Weights::parse(&a.weights)?,
+        cases: a.cases.clone(),
+        model: a.model.into(),
+        ..CalibrationSpec::default()
+    };
+    let rep = calibrate(&p, &tests, &spec)?;
+    let tables = [
+        rep.params_table(),
+        rep.residuals_table(),
+        rep.sensitivity_table(),
+        rep.before.table_titled("Table 1 before calibration"),
+        rep.after.table_titled("Table 1 after calibration"),
+    ];
+    for t in &tables {
+        println!("{}", t.to_text());
+    }
+    if let Some(dir) = &a.report {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let md: Vec<String> = tables.iter().map(|t| t.to_markdown()).collect();
+        write(&dir.join("calibration.md"), &md.join("\n"))?;
+        write(
+            &dir.join("calibration.json"),
+            &serde_json::to_string_pretty(&rep)?,
+        )?;
+        println!("wrote {}/calibration.md, calibration.json", dir.display());
+    }
+    rep.check()?;
+    if let Some(out) = &a.out {
+        let cmd: Vec<String> = std::env::args()
+            .enumerate()
+            .map(|(i, s)| if i == 0 { "caskdrop".to_string() } else { s })
+            .collect();
+        let mut header = vec![
+            format!("Calibrated from {name} by: {}", cmd.join(" ")),
+            "Fitted values (the rest of the deck is unchanged):".to_string(),
+        ];
+        for q in &rep.params {
+            header.push(format!(
+                "  {} = {:.6} {} (start {:.6})",
+                q.name, q.value, q.unit, q.initial
+            ));
+        }
+        for (fo, le, r) in &rep.ties {
+            header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
+        }
+        let text = calibrated_deck(&src, &rep.values, &header)?;
+        // the written deck must parse and carry the fitted values
+        let back = parse_deck(&text, &out.display().to_string(), out.parent())?;
+        for (q, v) in &rep.values {
+            let got = q.get(&back);
+            if (got - v).abs() > 1e-5 * v.abs() {
+                bail!(
+                    "internal: the written deck has {} = {got}, the fit {v}",
+                    q.name
+                );
+            }
+        }
+        write(out, &text)?;
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}

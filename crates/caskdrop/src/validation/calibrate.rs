@@ -1,0 +1,647 @@
+//! Least-squares calibration of named deck parameters to measured drop tests (paper section 6:
+//! the paper tuned its dynamic multiplier on the same four tests).
+//!
+//! The fit minimises, over the parameters p (as x = ln p, within bounds),
+//!
+//! ```text
+//!   C = 1/2 sum_cases sum_q sum_readings (w_q / n_readings) ((y_q(p) - m) / m)^2
+//! ```
+//!
+//! with y_q the full-size prediction of quantity q (peak deceleration, crush, duration), m each
+//! measured reading and w_q the quantity's weight (two readings of one quantity weigh as one: the
+//! fit then aims at their mean). The 95 % linearised confidence interval of ln p_j is
+//! +-1.96 sqrt(s^2 (J^T J)^-1_jj), s^2 = 2 C / (m - n) for m residuals and n parameters.
+
+use super::lm::{inverse, levenberg_marquardt, normal_equations, LmOptions, LmResult};
+use super::params::{parse_tie, resolve, Param, Tie};
+use super::report::{Quantity, ValidationReport};
+use super::runner::{plan_cases, PlannedCase, Prediction, Runner};
+use super::tests_file::{TestsFile, TABLE1_IDS};
+use super::ValidationError;
+use crate::dynamics::Model;
+use crate::package::Package;
+use crate::report::table::{f, Table};
+use serde::Serialize;
+
+/// Weights of the three quantities in the cost.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Weights {
+    /// peak deceleration
+    pub decel: f64,
+    /// crush
+    pub crush: f64,
+    /// duration
+    pub duration: f64,
+}
+
+impl Default for Weights {
+    /// decel 1, crush 1, duration 0.5 (durations are the least sharply defined measurement).
+    fn default() -> Self {
+        Weights {
+            decel: 1.0,
+            crush: 1.0,
+            duration: 0.5,
+        }
+    }
+}
+
+impl Weights {
+    /// Parse `decel=1,crush=1,duration=0.5` (any subset; the rest keep their defaults).
+    pub fn parse(text: &str) -> Result<Weights, ValidationError> {
+        let mut w = Weights::default();
+        for part in text.split(',').filter(|s| !s.trim().is_empty()) {
+            let bad = || ValidationError::BadOption {
+                option: "--weights",
+                value: text.into(),
+                expected: "expected decel=W,crush=W,duration=W with weights >= 0".into(),
+            };
+            let (k, v) = part.split_once('=').ok_or_else(bad)?;
+            let v: f64 = v.trim().parse().map_err(|_| bad())?;
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad());
+            }
+            match k.trim() {
+                "decel" => w.decel = v,
+                "crush" => w.crush = v,
+                "duration" => w.duration = v,
+                _ => return Err(bad()),
+            }
+        }
+        Ok(w)
+    }
+
+    /// The weight of quantity `q`.
+    pub fn of(&self, q: Quantity) -> f64 {
+        match q {
+            Quantity::Decel => self.decel,
+            Quantity::Crush => self.crush,
+            Quantity::Duration => self.duration,
+        }
+    }
+}
+
+/// What to fit and to what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CalibrationSpec {
+    /// parameter names (see [`super::params::resolve`])
+    pub fit: Vec<String>,
+    /// ties `FOLLOWER=LEADER`
+    pub ties: Vec<String>,
+    /// quantity weights
+    pub weights: Weights,
+    /// case ids fitted (empty: all of Table 1)
+    pub cases: Vec<String>,
+    /// slapdown model
+    pub model: Model,
+    /// solver settings
+    pub lm: LmOptions,
+}
+
+impl Default for CalibrationSpec {
+    fn default() -> Self {
+        CalibrationSpec {
+            fit: Vec::new(),
+            ties: Vec::new(),
+            weights: Weights::default(),
+            cases: Vec::new(),
+            model: Model::Paper,
+            lm: LmOptions::default(),
+        }
+    }
+}
+
+/// One fitted parameter (display units).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FittedParam {
+    /// canonical name
+    pub name: String,
+    /// display unit
+    pub unit: String,
+    /// starting value
+    pub initial: f64,
+    /// fitted value
+    pub value: f64,
+    /// 95 % linearised confidence interval (None when there are no more residuals than
+    /// parameters or J^T J is singular)
+    pub ci95: Option<(f64, f64)>,
+    /// bounds
+    pub bounds: (f64, f64),
+    /// "lower" or "upper" when the value is on a bound
+    pub at_bound: Option<&'static str>,
+}
+
+/// A residual of the fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResidualRow {
+    /// case id
+    pub id: String,
+    /// quantity
+    pub quantity: Quantity,
+    /// full-size prediction
+    pub predicted: f64,
+    /// measured reading
+    pub measured: f64,
+    /// (predicted - measured) / measured x 100
+    pub error_percent: f64,
+    /// weight in the cost (w_q / readings)
+    pub weight: f64,
+}
+
+/// Elasticities d ln y / d ln p of each case's quantities to parameters.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sensitivity {
+    /// parameter names (columns)
+    pub params: Vec<String>,
+    /// rows: (case id, quantity, elasticity per parameter)
+    pub rows: Vec<(String, Quantity, Vec<f64>)>,
+}
+
+/// The outcome of a calibration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CalibrationReport {
+    /// the fitted parameters
+    pub params: Vec<FittedParam>,
+    /// the ties (follower, leader, ratio)
+    pub ties: Vec<(String, String, f64)>,
+    /// the fitted values (SI) of every parameter set, followers included, for the deck
+    #[serde(skip)]
+    pub values: Vec<(Param, f64)>,
+    /// case ids fitted
+    pub cases: Vec<String>,
+    /// weights
+    pub weights: Weights,
+    /// residuals at the solution
+    pub residuals: Vec<ResidualRow>,
+    /// elasticities at the solution (fitted parameters, every zone, the lock-up strains)
+    pub sensitivity: Sensitivity,
+    /// solver result (iterations, evaluations, cost, convergence)
+    pub solver: LmSummary,
+    /// Table 1 before the fit (all of Table 1 when the file has it, else the fitted cases)
+    pub before: ValidationReport,
+    /// Table 1 after the fit
+    pub after: ValidationReport,
+    /// the calibrated package (full size)
+    #[serde(skip)]
+    pub package: Package,
+}
+
+/// The solver's result without the matrices.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LmSummary {
+    /// converged
+    pub converged: bool,
+    /// which test, or why it stopped
+    pub reason: String,
+    /// iterations
+    pub iterations: usize,
+    /// model evaluations (each: every fitted case's drops)
+    pub evaluations: usize,
+    /// cost at the start
+    pub initial_cost: f64,
+    /// cost at the end
+    pub cost: f64,
+}
+
+impl From<&LmResult> for LmSummary {
+    fn from(r: &LmResult) -> Self {
+        LmSummary {
+            converged: r.converged,
+            reason: r.reason.clone(),
+            iterations: r.iterations,
+            evaluations: r.evaluations,
+            initial_cost: r.initial_cost,
+            cost: r.cost,
+        }
+    }
+}
+
+/// The replica (or package) with the fitted values `x` (ln of the values) and the ties applied.
+pub fn apply(base: &Package, params: &[Param], ties: &[Tie], x: &[f64]) -> Package {
+    let mut p = base.clone();
+    for (q, &xi) in params.iter().zip(x) {
+        q.set(&mut p, xi.exp());
+    }
+    for t in ties {
+        let v = t.leader.get(&p) * t.ratio;
+        t.follower.set(&mut p, v);
+    }
+    p
+}
+
+/// Weighted relative residuals sqrt(w_q / n) (y - m) / m of `preds` against `cases`, in case,
+/// quantity, reading order; the first failed case is an error.
+pub fn residuals(
+    cases: &[PlannedCase],
+    preds: &[Result<Prediction, String>],
+    w: &Weights,
+) -> Result<Vec<f64>, ValidationError> {
+    let mut r = Vec::new();
+    for (c, p) in cases.iter().zip(preds) {
+        let p = p.as_ref().map_err(|e| ValidationError::DropFailed {
+            id: c.test.id.clone(),
+            message: e.clone(),
+        })?;
+        for q in Quantity::ALL {
+            let ms = q.readings(&c.test.measured);
+            let k = (w.of(q) / ms.len() as f64).sqrt();
+            for m in ms {
+                r.push(k * (q.of(p) - m) / m);
+            }
+        }
+    }
+    Ok(r)
+}
+
+/// Elasticities d ln y / d ln p (forward difference, relative step `h`) of every case quantity
+/// to each of `params`, at replica `p`.
+pub fn sensitivity(
+    runner: &Runner,
+    p: &Package,
+    params: &[Param],
+    h: f64,
+) -> Result<Sensitivity, ValidationError> {
+    let base = runner.predict(p);
+    let mut cols = Vec::new();
+    for q in params {
+        let mut pp = p.clone();
+        let v = q.get(p);
+        let step = if v * (1.0 + h) > q.upper { -h } else { h };
+        q.set(&mut pp, v * (1.0 + step));
+        cols.push((runner.predict(&pp), (1.0 + step).ln()));
+    }
+    let mut rows = Vec::new();
+    for (i, c) in runner.cases.iter().enumerate() {
+        for q in Quantity::ALL {
+            let e = cols
+                .iter()
+                .map(|(pr, dl)| match (&base[i], &pr[i]) {
+                    (Ok(a), Ok(b)) => (q.of(b) / q.of(a)).ln() / dl,
+                    _ => f64::NAN,
+                })
+                .collect();
+            rows.push((c.test.id.clone(), q, e));
+        }
+    }
+    Ok(Sensitivity {
+        params: params.iter().map(|q| q.name.clone()).collect(),
+        rows,
+    })
+}
+
+fn report_cases(tests: &TestsFile, fitted: &[String]) -> Vec<String> {
+    if TABLE1_IDS
+        .iter()
+        .all(|id| tests.cases.iter().any(|c| &c.id == id))
+    {
+        TABLE1_IDS.iter().map(|s| s.to_string()).collect()
+    } else {
+        fitted.to_vec()
+    }
+}
+
+/// Fit `spec.fit` of deck `full` to the cases `spec.cases` of `tests` (run at the file's test
+/// scale, compared full size). Returns the report even when the fit did not converge or a
+/// parameter ended on a bound; [`CalibrationReport::check`] turns those into errors.
+pub fn calibrate(
+    full: &Package,
+    tests: &TestsFile,
+    spec: &CalibrationSpec,
+) -> Result<CalibrationReport, ValidationError> {
+    if spec.fit.is_empty() {
+        return Err(ValidationError::BadOption {
+            option: "--fit",
+            value: String::new(),
+            expected: "name at least one parameter, e.g. --fit zone.E,zone.S,dynamic.b".into(),
+        });
+    }
+    let params = spec
+        .fit
+        .iter()
+        .map(|n| resolve(full, n))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (i, a) in params.iter().enumerate() {
+        if params[..i].iter().any(|b| b.name == a.name) {
+            return Err(ValidationError::BadOption {
+                option: "--fit",
+                value: a.name.clone(),
+                expected: "each parameter once".into(),
+            });
+        }
+    }
+    let ties = spec
+        .ties
+        .iter()
+        .map(|t| parse_tie(full, t))
+        .collect::<Result<Vec<_>, _>>()?;
+    for t in &ties {
+        if params.iter().any(|q| q.name == t.follower.name) {
+            return Err(ValidationError::BadOption {
+                option: "--tie",
+                value: format!("{}={}", t.follower.name, t.leader.name),
+                expected: format!(
+                    "{} is tied, so it cannot also be fitted; drop it from --fit",
+                    t.follower.name
+                ),
+            });
+        }
+    }
+    let ids: Vec<String> = if spec.cases.is_empty() {
+        TABLE1_IDS.iter().map(|s| s.to_string()).collect()
+    } else {
+        spec.cases.clone()
+    };
+    let id_refs: Vec<&str> = ids.iter().map(String::as_str).collect();
+    let cases = plan_cases(full, tests, &id_refs)?;
+    let s = tests.test_scale();
+    let runner = Runner::new(full, cases.clone(), s, spec.model)?;
+    let x0: Vec<f64> = params.iter().map(|q| q.get(full).ln()).collect();
+    let lo: Vec<f64> = params.iter().map(|q| q.lower.ln()).collect();
+    let hi: Vec<f64> = params.iter().map(|q| q.upper.ln()).collect();
+    for (q, x) in params.iter().zip(&x0) {
+        if !x.is_finite() {
+            return Err(ValidationError::BadParameter {
+                name: q.name.clone(),
+                reason: "its starting value must be positive".into(),
+            });
+        }
+    }
+    let eval = |x: &[f64]| -> Result<Vec<f64>, ValidationError> {
+        let p = apply(&runner.package, &params, &ties, x);
+        residuals(&runner.cases, &runner.predict(&p), &spec.weights)
+    };
+    let sol = levenberg_marquardt(eval, &x0, &lo, &hi, &spec.lm)?;
+
+    // confidence intervals from the Jacobian at the solution
+    let m = sol.residuals.len();
+    let n = params.len();
+    let (jtj, _) = normal_equations(&sol.jacobian, &sol.residuals);
+    let cov = (m > n)
+        .then(|| inverse(&jtj))
+        .flatten()
+        .map(|inv| (inv, 2.0 * sol.cost / (m - n) as f64));
+    let fitted: Vec<FittedParam> = params
+        .iter()
+        .enumerate()
+        .map(|(j, q)| {
+            let v = sol.x[j].exp();
+            let at_bound = if sol.x[j] <= lo[j] + 1e-9 {
+                Some("lower")
+            } else if sol.x[j] >= hi[j] - 1e-9 {
+                Some("upper")
+            } else {
+                None
+            };
+            FittedParam {
+                name: q.name.clone(),
+                unit: q.unit().0.into(),
+                initial: q.display(x0[j].exp()),
+                value: q.display(v),
+                ci95: cov.as_ref().and_then(|(inv, s2)| {
+                    let sd = (s2 * inv[j][j]).sqrt();
+                    sd.is_finite().then(|| {
+                        (
+                            q.display(v * (-1.96 * sd).exp()),
+                            q.display(v * (1.96 * sd).exp()),
+                        )
+                    })
+                }),
+                bounds: (q.display(q.lower), q.display(q.upper)),
+                at_bound,
+            }
+        })
+        .collect();
+
+    let fitted_replica = apply(&runner.package, &params, &ties, &sol.x);
+    let preds = runner.predict(&fitted_replica);
+    let mut rows = Vec::new();
+    for (c, p) in runner.cases.iter().zip(&preds) {
+        if let Ok(p) = p {
+            for q in Quantity::ALL {
+                let ms = q.readings(&c.test.measured);
+                let w = spec.weights.of(q) / ms.len() as f64;
+                for mv in ms {
+                    rows.push(ResidualRow {
+                        id: c.test.id.clone(),
+                        quantity: q,
+                        predicted: q.of(p),
+                        measured: mv,
+                        error_percent: (q.of(p) - mv) / mv * 100.0,
+                        weight: w,
+                    });
+                }
+            }
+        }
+    }
+    // sensitivity to the fitted parameters, every zone strength and each lock-up strain
+    let mut sens_params = params.clone();
+    let mut extra: Vec<String> = full.limiters[0]
+        .geometry
+        .zones
+        .zones
+        .iter()
+        .map(|z| format!("zone.{}", z.name))
+        .collect();
+    extra.extend(
+        full.materials
+            .iter()
+            .map(|m| format!("{}.lockup_strain", m.name)),
+    );
+    for e in extra {
+        if let Ok(q) = resolve(full, &e) {
+            if !sens_params.iter().any(|x| x.name == q.name) {
+                sens_params.push(q);
+            }
+        }
+    }
+    let sens = sensitivity(&runner, &fitted_replica, &sens_params, 1e-3)?;
+
+    let full_fitted = apply(full, &params, &ties, &sol.x);
+    let mut values: Vec<(Param, f64)> = params
+        .iter()
+        .map(|q| (q.clone(), q.get(&full_fitted)))
+        .collect();
+    values.extend(
+        ties.iter()
+            .map(|t| (t.follower.clone(), t.follower.get(&full_fitted))),
+    );
+    let rep_ids = report_cases(tests, &ids);
+    let rep_runner = if rep_ids == ids {
+        None
+    } else {
+        let refs: Vec<&str> = rep_ids.iter().map(String::as_str).collect();
+        plan_cases(full, tests, &refs)
+            .ok()
+            .map(|c| Runner::new(full, c, s, spec.model))
+            .transpose()?
+    };
+    let rr = rep_runner.as_ref().unwrap_or(&runner);
+    let before = ValidationReport::new(full, tests, s, spec.model, &rr.cases, rr.predict_base());
+    let after = ValidationReport::new(
+        &full_fitted,
+        tests,
+        s,
+        spec.model,
+        &rr.cases,
+        rr.predict(&apply(&rr.package, &params, &ties, &sol.x)),
+    );
+    Ok(CalibrationReport {
+        params: fitted,
+        ties: ties
+            .iter()
+            .map(|t| (t.follower.name.clone(), t.leader.name.clone(), t.ratio))
+            .collect(),
+        values,
+        cases: ids,
+        weights: spec.weights,
+        residuals: rows,
+        sensitivity: sens,
+        solver: LmSummary::from(&sol),
+        before,
+        after,
+        package: full_fitted,
+    })
+}
+
+impl CalibrationReport {
+    /// The errors a calibration can end in after running: not converged, or a parameter on its
+    /// bound.
+    pub fn check(&self) -> Result<(), ValidationError> {
+        if !self.solver.converged {
+            return Err(ValidationError::NotConverged {
+                iterations: self.solver.iterations,
+                evaluations: self.solver.evaluations,
+                reason: self.solver.reason.clone(),
+                cost: self.solver.cost,
+            });
+        }
+        if let Some(q) = self.params.iter().find(|q| q.at_bound.is_some()) {
+            let lower = q.at_bound == Some("lower");
+            return Err(ValidationError::AtBound {
+                name: q.name.clone(),
+                side: if lower { "lower" } else { "upper" },
+                bound: format!("{}", if lower { q.bounds.0 } else { q.bounds.1 }),
+                value: format!("{}", q.value),
+                unit: q.unit.clone(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Fitted values, units, confidence intervals, bounds.
+    pub fn params_table(&self) -> Table {
+        let mut t = Table::new(
+            format!(
+                "caskdrop calibrate: {} parameters fitted to cases {} (weights decel {}, crush {}, duration {})",
+                self.params.len(),
+                self.cases.join(", "),
+                self.weights.decel,
+                self.weights.crush,
+                self.weights.duration
+            ),
+            &["parameter", "unit", "start", "fitted", "95 % CI (linearised)", "bounds", "note"],
+        );
+        let g = |x: f64| {
+            if x.abs() >= 100.0 {
+                f(x, 1)
+            } else {
+                format!("{x:.5}")
+            }
+        };
+        for q in &self.params {
+            t.row(vec![
+                q.name.clone(),
+                q.unit.clone(),
+                g(q.initial),
+                g(q.value),
+                q.ci95
+                    .map_or("-".into(), |(a, b)| format!("{} .. {}", g(a), g(b))),
+                format!("{} .. {}", g(q.bounds.0), g(q.bounds.1)),
+                q.at_bound
+                    .map_or(String::new(), |s| format!("AT {} BOUND", s.to_uppercase())),
+            ]);
+        }
+        for (fo, le, r) in &self.ties {
+            let v = self
+                .values
+                .iter()
+                .find(|(p, _)| &p.name == fo)
+                .map_or(f64::NAN, |(p, v)| p.display(*v));
+            t.row(vec![
+                fo.clone(),
+                self.values
+                    .iter()
+                    .find(|(p, _)| &p.name == fo)
+                    .map_or("", |(p, _)| p.unit().0)
+                    .into(),
+                "-".into(),
+                g(v),
+                "-".into(),
+                "-".into(),
+                format!("tied: {fo} = {r:.4} x {le}"),
+            ]);
+        }
+        let s = &self.solver;
+        t.note(format!(
+            "solver: bounded Levenberg-Marquardt in ln(parameter); {} after {} iterations, {} model evaluations; cost 1/2 sum r^2 {:.4e} -> {:.4e}",
+            if s.converged { format!("converged ({})", s.reason) } else { format!("NOT CONVERGED ({})", s.reason) },
+            s.iterations,
+            s.evaluations,
+            s.initial_cost,
+            s.cost
+        ));
+        if let Some(n) = &self.after.inferred {
+            t.note(n.clone());
+        }
+        t
+    }
+
+    /// Residuals per case and quantity.
+    pub fn residuals_table(&self) -> Table {
+        let mut t = Table::new(
+            "residuals at the solution (full size)",
+            &[
+                "case",
+                "quantity",
+                "predicted",
+                "measured",
+                "error [%]",
+                "weight",
+            ],
+        );
+        for r in &self.residuals {
+            t.row(vec![
+                r.id.clone(),
+                r.quantity.label().into(),
+                f(r.predicted, 2),
+                f(r.measured, 2),
+                format!("{:+.2}", r.error_percent),
+                f(r.weight, 3),
+            ]);
+        }
+        t
+    }
+
+    /// Elasticities d ln y / d ln p at the solution.
+    pub fn sensitivity_table(&self) -> Table {
+        let mut h = vec!["case".to_string(), "quantity".to_string()];
+        h.extend(self.sensitivity.params.iter().cloned());
+        let hr: Vec<&str> = h.iter().map(String::as_str).collect();
+        let mut t = Table::new(
+            "sensitivity at the solution: d ln(prediction) / d ln(parameter)",
+            &hr,
+        );
+        for (id, q, e) in &self.sensitivity.rows {
+            let mut row = vec![id.clone(), q.label().into()];
+            row.extend(e.iter().map(|x| {
+                if x.is_finite() {
+                    format!("{x:+.3}")
+                } else {
+                    "-".into()
+                }
+            }));
+            t.row(row);
+        }
+        t.note("1 % more of the parameter changes the prediction by (value) %; a case no parameter moves cannot be fitted by them");
+        t
+    }
+}

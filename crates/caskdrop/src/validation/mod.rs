@@ -1,0 +1,132 @@
+//! Validation against drop tests and calibration of deck parameters (paper section 6, Table 1).
+//!
+//! * [`tests_file`]: the measured (and the paper's predicted) results of the quarter-scale 9 m drop
+//!   tests, read from a JSON file such as `data/table1.json` (embedded as [`TABLE1_JSON`]).
+//! * [`runner`]: runs each test on the replica *as tested* (`Package::scaled(s)`, same drop height)
+//!   and scales the results to full size (deceleration x s, crush / s, duration / s).
+//! * [`report`]: Table 1 side by side (caskdrop, the paper, measured, errors) and the similitude
+//!   table (full scale run directly against the scaled-up replica).
+//! * [`params`], [`lm`], [`calibrate`], [`deck_edit`]: least-squares fit of named deck parameters
+//!   to the measurements, and the calibrated deck written back with its comments.
+//!
+//! ```no_run
+//! use caskdrop::validation::{tests_file::TestsFile, runner::Runner, report::validate};
+//! let package = caskdrop::deck::builtin_example().unwrap();
+//! let tests = TestsFile::builtin().unwrap();
+//! let report = validate(&package, &tests, caskdrop::dynamics::Model::Paper).unwrap();
+//! println!("{}", report.table().to_text());
+//! ```
+
+pub mod calibrate;
+pub mod deck_edit;
+pub mod lm;
+pub mod params;
+pub mod report;
+pub mod runner;
+pub mod tests_file;
+
+pub use tests_file::TABLE1_JSON;
+
+use crate::crush::CrushError;
+
+/// Why a validation or a calibration could not be done.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ValidationError {
+    /// The tests file is not valid JSON of the expected shape.
+    #[error("tests file {file}: {message}")]
+    TestsFile {
+        /// the file (or the built-in table's name)
+        file: String,
+        /// what is wrong
+        message: String,
+    },
+    /// A case the run needs is not in the tests file.
+    #[error("tests file {file}: case {id} ({what}) is missing; expected the cases {expected}")]
+    MissingCase {
+        /// the file
+        file: String,
+        /// the missing case's id
+        id: String,
+        /// what the case is
+        what: String,
+        /// the ids expected
+        expected: String,
+    },
+    /// A case's drop angle does not fit the deck (e.g. a CG-over-corner test at an angle where
+    /// the deck's CG is not over the corner, or a slapdown at a single-impact angle).
+    #[error("case {id}: drop angle {theta_deg} deg does not fit the deck: {reason}")]
+    AngleMismatch {
+        /// case id
+        id: String,
+        /// the file's angle
+        theta_deg: f64,
+        /// why
+        reason: String,
+    },
+    /// A parameter name is not one the calibration knows.
+    #[error("unknown parameter '{name}': {hint}")]
+    UnknownParameter {
+        /// the name given
+        name: String,
+        /// the names that exist
+        hint: String,
+    },
+    /// A parameter exists but cannot be fitted on this deck (e.g. a tabulated law).
+    #[error("parameter '{name}': {reason}")]
+    BadParameter {
+        /// the parameter
+        name: String,
+        /// why
+        reason: String,
+    },
+    /// A command-line option value is malformed.
+    #[error("{option} {value}: {expected}")]
+    BadOption {
+        /// the option
+        option: &'static str,
+        /// its value
+        value: String,
+        /// what was expected
+        expected: String,
+    },
+    /// The static model failed for the deck.
+    #[error(transparent)]
+    Crush(#[from] CrushError),
+    /// A drop failed at the starting point of a fit.
+    #[error("case {id}: the drop failed: {message}")]
+    DropFailed {
+        /// case id
+        id: String,
+        /// the error
+        message: String,
+    },
+    /// The fit did not converge.
+    #[error("the fit did not converge after {iterations} iterations ({evaluations} model evaluations): {reason}; weighted cost {cost:.4e}")]
+    NotConverged {
+        /// iterations done
+        iterations: usize,
+        /// model evaluations
+        evaluations: usize,
+        /// why it stopped
+        reason: String,
+        /// final cost 1/2 sum r^2
+        cost: f64,
+    },
+    /// A fitted parameter ended on its bound: the data push it out of its physical range.
+    #[error("parameter {name} hit its {side} bound {bound} {unit} (fitted {value} {unit}): the measurements push it outside the range the fit allows; fix it or fit other parameters")]
+    AtBound {
+        /// the parameter
+        name: String,
+        /// "lower" or "upper"
+        side: &'static str,
+        /// the bound (display unit)
+        bound: String,
+        /// the fitted value (display unit)
+        value: String,
+        /// display unit
+        unit: String,
+    },
+    /// The deck text could not be edited.
+    #[error("cannot edit the deck: {0}")]
+    DeckEdit(String),
+}

@@ -1,0 +1,272 @@
+//! Named deck parameters a calibration can fit: zone crush strengths, the dynamic multiplier's
+//! a and b, the lock-up strain; how each is read from and written into a package.
+
+use super::ValidationError;
+use crate::material::{DynamicLaw, PressureLaw};
+use crate::package::Package;
+use crate::units::PSI;
+use serde::Serialize;
+
+/// What a parameter is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Target {
+    /// crush strength p_c (Pa) of the zone with this name, in both limiters
+    ZoneStrength(String),
+    /// intercept a of z = a + b v of material `index`
+    DynamicA(usize),
+    /// slope b (s/m) of z = a + b v of material `index`
+    DynamicB(usize),
+    /// lock-up strain eps_L of the analytic pressure law of material `index`
+    LockupStrain(usize),
+}
+
+/// A parameter: its name as given, what it is, and its bounds (SI).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Param {
+    /// canonical name, e.g. `zone.E`, `al5052.dynamic.b`, `al5052.lockup_strain`
+    pub name: String,
+    /// what it is
+    pub target: Target,
+    /// lower bound (SI)
+    pub lower: f64,
+    /// upper bound (SI)
+    pub upper: f64,
+}
+
+impl Param {
+    /// Display unit and factor (SI value / factor = display value).
+    pub fn unit(&self) -> (&'static str, f64) {
+        match self.target {
+            Target::ZoneStrength(_) => ("psi", PSI),
+            Target::DynamicB(_) => ("s/m", 1.0),
+            Target::DynamicA(_) | Target::LockupStrain(_) => ("-", 1.0),
+        }
+    }
+
+    /// The value in the display unit.
+    pub fn display(&self, si: f64) -> f64 {
+        si / self.unit().1
+    }
+
+    /// The parameter's value in `p` (SI). For a zone, the first limiter's value.
+    pub fn get(&self, p: &Package) -> f64 {
+        match &self.target {
+            Target::ZoneStrength(z) => p.limiters[0]
+                .geometry
+                .zones
+                .zones
+                .iter()
+                .find(|x| &x.name == z)
+                .map_or(f64::NAN, |x| x.crush_strength),
+            Target::DynamicA(m) => match p.materials[*m].dynamic {
+                DynamicLaw::Linear { a, .. } => a,
+                _ => f64::NAN,
+            },
+            Target::DynamicB(m) => match p.materials[*m].dynamic {
+                DynamicLaw::Linear { b, .. } => b,
+                _ => f64::NAN,
+            },
+            Target::LockupStrain(m) => match p.materials[*m].law {
+                PressureLaw::Analytic { lockup_strain, .. } => lockup_strain,
+                _ => f64::NAN,
+            },
+        }
+    }
+
+    /// Set the parameter in `p` to `v` (SI): a zone's strength in both limiters.
+    pub fn set(&self, p: &mut Package, v: f64) {
+        match &self.target {
+            Target::ZoneStrength(z) => {
+                for l in p.limiters.iter_mut() {
+                    for x in l.geometry.zones.zones.iter_mut().filter(|x| &x.name == z) {
+                        x.crush_strength = v;
+                    }
+                }
+            }
+            Target::DynamicA(m) => {
+                if let DynamicLaw::Linear { a, .. } = &mut p.materials[*m].dynamic {
+                    *a = v;
+                }
+            }
+            Target::DynamicB(m) => {
+                if let DynamicLaw::Linear { b, .. } = &mut p.materials[*m].dynamic {
+                    *b = v;
+                }
+            }
+            Target::LockupStrain(m) => {
+                if let PressureLaw::Analytic { lockup_strain, .. } = &mut p.materials[*m].law {
+                    *lockup_strain = v;
+                }
+            }
+        }
+    }
+}
+
+/// Every parameter name `p` offers (for messages).
+pub fn known_names(p: &Package) -> Vec<String> {
+    let mut v: Vec<String> = p.limiters[0]
+        .geometry
+        .zones
+        .zones
+        .iter()
+        .map(|z| format!("zone.{}", z.name))
+        .collect();
+    for m in &p.materials {
+        for k in ["dynamic.a", "dynamic.b", "lockup_strain"] {
+            v.push(format!("{}.{k}", m.name));
+        }
+    }
+    if p.materials.len() == 1 {
+        v.extend(["dynamic.a", "dynamic.b", "lockup_strain"].map(String::from));
+    }
+    v
+}
+
+/// Resolve a parameter name against the package:
+///
+/// * `zone.NAME` (or just `NAME` when it is a zone): a zone's crush strength p_c, bounds
+///   [20, 50 000] psi, applied to that zone in both limiters;
+/// * `MATERIAL.dynamic.a`, `MATERIAL.dynamic.b` (or `dynamic.a`, `dynamic.b` with one material):
+///   z = a + b v (paper section 6), bounds a in [0.2, 5], b in [1e-5, 1] s/m;
+/// * `MATERIAL.lockup_strain` (or `lockup_strain`): eps_L of the pressure law (section 3), bounds
+///   [eps_e + 0.05, 0.98].
+pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
+    let unknown = || ValidationError::UnknownParameter {
+        name: name.to_string(),
+        hint: format!("known parameters: {}", known_names(p).join(", ")),
+    };
+    let zones = &p.limiters[0].geometry.zones.zones;
+    let zone_name = name.strip_prefix("zone.").unwrap_or(name);
+    if let Some(z) = zones.iter().find(|z| z.name == zone_name) {
+        if !p.limiters[1]
+            .geometry
+            .zones
+            .zones
+            .iter()
+            .any(|x| x.name == z.name)
+        {
+            return Err(ValidationError::BadParameter {
+                name: name.into(),
+                reason: "the bottom limiter has no zone of that name".into(),
+            });
+        }
+        return Ok(Param {
+            name: format!("zone.{}", z.name),
+            target: Target::ZoneStrength(z.name.clone()),
+            lower: 20.0 * PSI,
+            upper: 50_000.0 * PSI,
+        });
+    }
+    if name.starts_with("zone.") {
+        return Err(unknown());
+    }
+    let (mat, key) = match ["dynamic.a", "dynamic.b", "lockup_strain"]
+        .iter()
+        .find(|k| name == **k || name.ends_with(&format!(".{k}")))
+    {
+        Some(k) => {
+            let prefix = &name[..name.len() - k.len()];
+            let m = if prefix.is_empty() {
+                if p.materials.len() != 1 {
+                    return Err(ValidationError::BadParameter {
+                        name: name.into(),
+                        reason: format!(
+                            "the deck has {} materials; name one, e.g. {}.{k}",
+                            p.materials.len(),
+                            p.materials.first().map_or("MATERIAL", |m| m.name.as_str())
+                        ),
+                    });
+                }
+                0
+            } else {
+                let mname = prefix.trim_end_matches('.');
+                p.materials
+                    .iter()
+                    .position(|m| m.name == mname)
+                    .ok_or_else(unknown)?
+            };
+            (m, *k)
+        }
+        None => return Err(unknown()),
+    };
+    let mname = &p.materials[mat].name;
+    let bad = |reason: &str| ValidationError::BadParameter {
+        name: name.into(),
+        reason: format!("material {mname}: {reason}"),
+    };
+    Ok(match key {
+        "dynamic.a" | "dynamic.b" => {
+            if !matches!(p.materials[mat].dynamic, DynamicLaw::Linear { .. }) {
+                return Err(bad("its dynamic law is not linear (z = a + b v)"));
+            }
+            let a = key == "dynamic.a";
+            Param {
+                name: format!("{mname}.{key}"),
+                target: if a {
+                    Target::DynamicA(mat)
+                } else {
+                    Target::DynamicB(mat)
+                },
+                lower: if a { 0.2 } else { 1e-5 },
+                upper: if a { 5.0 } else { 1.0 },
+            }
+        }
+        _ => match p.materials[mat].law {
+            PressureLaw::Analytic { elastic_strain, .. } => Param {
+                name: format!("{mname}.lockup_strain"),
+                target: Target::LockupStrain(mat),
+                lower: elastic_strain + 0.05,
+                upper: 0.98,
+            },
+            PressureLaw::Table { .. } => {
+                return Err(bad("its pressure law is a coupon table, not analytic"))
+            }
+        },
+    })
+}
+
+/// A tie: parameter `follower` keeps its starting ratio to `leader`,
+/// follower = leader x (follower_0 / leader_0) (equal when they start equal).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Tie {
+    /// the parameter that follows
+    pub follower: Param,
+    /// the parameter it follows
+    pub leader: Param,
+    /// follower_0 / leader_0
+    pub ratio: f64,
+}
+
+/// Parse `K=S` (follower = leader) against the package.
+pub fn parse_tie(p: &Package, text: &str) -> Result<Tie, ValidationError> {
+    let (a, b) = text
+        .split_once('=')
+        .ok_or_else(|| ValidationError::BadOption {
+            option: "--tie",
+            value: text.into(),
+            expected: "expected FOLLOWER=LEADER, e.g. K=S (zone K follows zone S)".into(),
+        })?;
+    let follower = resolve(p, a.trim())?;
+    let leader = resolve(p, b.trim())?;
+    if std::mem::discriminant(&follower.target) != std::mem::discriminant(&leader.target) {
+        return Err(ValidationError::BadOption {
+            option: "--tie",
+            value: text.into(),
+            expected: "both sides must be the same kind of parameter (e.g. two zone strengths)"
+                .into(),
+        });
+    }
+    let ratio = follower.get(p) / leader.get(p);
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return Err(ValidationError::BadOption {
+            option: "--tie",
+            value: text.into(),
+            expected: "both parameters must start positive".into(),
+        });
+    }
+    Ok(Tie {
+        follower,
+        leader,
+        ratio,
+    })
+}

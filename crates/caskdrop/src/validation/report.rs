@@ -1,0 +1,457 @@
+//! Table 1 side by side (paper section 6): caskdrop's prediction, the paper's prediction and the
+//! measurement of each test, with the errors
+//!
+//! ```text
+//!   e = (predicted - measured) / measured x 100 %,
+//! ```
+//!
+//! the mean absolute error per quantity, and the similitude table.
+
+use super::runner::{plan_cases, PlannedCase, Prediction, Runner};
+use super::tests_file::{CaseKind, Quantities, TestsFile, TABLE1_IDS};
+use super::ValidationError;
+use crate::dynamics::Model;
+use crate::package::Package;
+use crate::report::fd::inferred_note;
+use crate::report::table::{f, Table};
+use serde::Serialize;
+
+/// Relative error in percent, e = (predicted - measured) / measured x 100.
+pub fn percent_error(predicted: f64, measured: f64) -> f64 {
+    (predicted - measured) / measured * 100.0
+}
+
+/// Mean of |e| over several readings of one quantity (each reading weighs equally).
+pub fn mean_abs_error(predicted: f64, readings: &[f64]) -> f64 {
+    if readings.is_empty() {
+        return f64::NAN;
+    }
+    readings
+        .iter()
+        .map(|&m| percent_error(predicted, m).abs())
+        .sum::<f64>()
+        / readings.len() as f64
+}
+
+/// The three quantities of Table 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// peak deceleration (g)
+    Decel,
+    /// crush (in)
+    Crush,
+    /// impact duration (ms)
+    Duration,
+}
+
+impl Quantity {
+    /// All three, in Table 1's order.
+    pub const ALL: [Quantity; 3] = [Quantity::Decel, Quantity::Crush, Quantity::Duration];
+
+    /// Label with unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            Quantity::Decel => "deceleration [g]",
+            Quantity::Crush => "crush [in]",
+            Quantity::Duration => "duration [ms]",
+        }
+    }
+
+    /// Short name (as in `--weights`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Quantity::Decel => "decel",
+            Quantity::Crush => "crush",
+            Quantity::Duration => "duration",
+        }
+    }
+
+    /// The measured readings of this quantity.
+    pub fn readings(self, q: &Quantities) -> Vec<f64> {
+        match self {
+            Quantity::Decel => vec![q.decel_g],
+            Quantity::Crush => vec![q.crush_in],
+            Quantity::Duration => q.duration_ms.values(),
+        }
+    }
+
+    /// The predicted value of this quantity.
+    pub fn of(self, p: &Prediction) -> f64 {
+        match self {
+            Quantity::Decel => p.decel_g,
+            Quantity::Crush => p.crush_in,
+            Quantity::Duration => p.duration_ms,
+        }
+    }
+
+    /// The paper's predicted value (its first reading).
+    pub fn of_paper(self, q: &Quantities) -> f64 {
+        self.readings(q).first().copied().unwrap_or(f64::NAN)
+    }
+}
+
+/// One case of the validation: caskdrop's prediction (or why it failed), the paper's, measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseResult {
+    /// id (A, B, C, D1, D2)
+    pub id: String,
+    /// description
+    pub name: String,
+    /// kind
+    pub kind: CaseKind,
+    /// angle the drop was run at (deg)
+    pub theta_deg: f64,
+    /// caskdrop's full-size prediction, None when the run failed
+    pub caskdrop: Option<Prediction>,
+    /// why the run failed
+    pub failure: Option<String>,
+    /// the paper's prediction
+    pub paper: Option<Quantities>,
+    /// the measurement
+    pub measured: Quantities,
+    /// only the external crush was measured and is compared
+    pub external_crush: bool,
+}
+
+impl CaseResult {
+    /// Build from a planned case and its prediction.
+    pub fn new(c: &PlannedCase, pred: Result<Prediction, String>) -> CaseResult {
+        let (caskdrop, failure) = match pred {
+            Ok(p) => (Some(p), None),
+            Err(e) => (None, Some(e)),
+        };
+        CaseResult {
+            id: c.test.id.clone(),
+            name: c.test.name.clone(),
+            kind: c.kind,
+            theta_deg: c.theta.to_degrees(),
+            caskdrop,
+            failure,
+            paper: c.test.predicted.clone(),
+            measured: c.test.measured.clone(),
+            external_crush: c.test.external_crush(),
+        }
+    }
+
+    /// caskdrop's errors (%) against each reading of quantity `q` (empty when the run failed).
+    pub fn caskdrop_errors(&self, q: Quantity) -> Vec<f64> {
+        match &self.caskdrop {
+            Some(p) => q
+                .readings(&self.measured)
+                .iter()
+                .map(|&m| percent_error(q.of(p), m))
+                .collect(),
+            None => Vec::new(),
+        }
+    }
+
+    /// The paper's errors (%) against each reading of `q` (empty when it gives no prediction).
+    pub fn paper_errors(&self, q: Quantity) -> Vec<f64> {
+        match &self.paper {
+            Some(p) => q
+                .readings(&self.measured)
+                .iter()
+                .map(|&m| percent_error(q.of_paper(p), m))
+                .collect(),
+            None => Vec::new(),
+        }
+    }
+}
+
+/// Mean absolute error of one quantity over the cases, for caskdrop and for the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ErrorSummary {
+    /// the quantity
+    pub quantity: Quantity,
+    /// caskdrop: mean over cases of the mean |e| over readings (%)
+    pub caskdrop_mae: f64,
+    /// number of cases caskdrop's mean is over (failed runs are left out, and said so)
+    pub caskdrop_cases: usize,
+    /// the paper: the same (%)
+    pub paper_mae: f64,
+    /// number of cases the paper's mean is over
+    pub paper_cases: usize,
+}
+
+/// Mean over cases of (mean over readings of |e|), for caskdrop and the paper.
+pub fn summarize(cases: &[CaseResult]) -> Vec<ErrorSummary> {
+    let mean = |v: &[f64]| {
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v.iter().sum::<f64>() / v.len() as f64
+        }
+    };
+    let per_case = |e: Vec<f64>| -> Option<f64> {
+        (!e.is_empty()).then(|| e.iter().map(|x| x.abs()).sum::<f64>() / e.len() as f64)
+    };
+    Quantity::ALL
+        .iter()
+        .map(|&q| {
+            let ours: Vec<f64> = cases
+                .iter()
+                .filter_map(|c| per_case(c.caskdrop_errors(q)))
+                .collect();
+            let paper: Vec<f64> = cases
+                .iter()
+                .filter_map(|c| per_case(c.paper_errors(q)))
+                .collect();
+            ErrorSummary {
+                quantity: q,
+                caskdrop_mae: mean(&ours),
+                caskdrop_cases: ours.len(),
+                paper_mae: mean(&paper),
+                paper_cases: paper.len(),
+            }
+        })
+        .collect()
+}
+
+/// The validation: every case and the error summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ValidationReport {
+    /// package name
+    pub package: String,
+    /// the package's inferred-geometry note, if any
+    pub inferred: Option<String>,
+    /// where the measurements come from
+    pub source: String,
+    /// test-article scale
+    pub scale: f64,
+    /// slapdown model
+    pub model: Model,
+    /// the cases
+    pub cases: Vec<CaseResult>,
+    /// mean absolute errors
+    pub summary: Vec<ErrorSummary>,
+}
+
+fn joined(v: &[f64], digits: usize, sign: bool) -> String {
+    if v.is_empty() {
+        return "-".into();
+    }
+    v.iter()
+        .map(|x| {
+            if sign && x.is_finite() {
+                format!("{x:+.digits$}")
+            } else {
+                f(*x, digits)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+impl ValidationReport {
+    /// Assemble a report from planned cases and their predictions.
+    pub fn new(
+        p: &Package,
+        tests: &TestsFile,
+        scale: f64,
+        model: Model,
+        cases: &[PlannedCase],
+        preds: Vec<Result<Prediction, String>>,
+    ) -> ValidationReport {
+        let cases: Vec<CaseResult> = cases
+            .iter()
+            .zip(preds)
+            .map(|(c, r)| CaseResult::new(c, r))
+            .collect();
+        ValidationReport {
+            package: p.name.clone(),
+            inferred: inferred_note(p),
+            source: tests.source.clone(),
+            scale,
+            model,
+            summary: summarize(&cases),
+            cases,
+        }
+    }
+
+    /// Table 1 side by side: per case and quantity, caskdrop, the paper, measured, both errors
+    /// and a flag (bottoming, failed run). Notes: the summary, the source, "geometry inferred".
+    pub fn table(&self) -> Table {
+        self.table_titled(&format!(
+            "caskdrop validate: {} against Table 1, {} model, test article at scale {} (9 m drop) scaled to full size",
+            self.package,
+            format!("{:?}", self.model).to_lowercase(),
+            self.scale
+        ))
+    }
+
+    /// [`ValidationReport::table`] with another title.
+    pub fn table_titled(&self, title: &str) -> Table {
+        let mut t = Table::new(
+            title,
+            &[
+                "case",
+                "theta [deg]",
+                "quantity",
+                "caskdrop",
+                "paper",
+                "measured",
+                "caskdrop err [%]",
+                "paper err [%]",
+                "flag",
+            ],
+        );
+        for c in &self.cases {
+            let flag = match (&c.caskdrop, &c.failure) {
+                (_, Some(e)) => format!("RUN FAILED: {e}"),
+                (Some(p), None) => match p.bottoming_in {
+                    Some(d) => format!(
+                        "BOTTOMS OUT at {d:.2} in (available {:.2} in)",
+                        p.available_in
+                    ),
+                    None => String::new(),
+                },
+                (None, None) => String::new(),
+            };
+            for q in Quantity::ALL {
+                let label = if q == Quantity::Crush && c.external_crush {
+                    "external crush [in]"
+                } else {
+                    q.label()
+                };
+                let digits = if q == Quantity::Crush { 2 } else { 1 };
+                t.row(vec![
+                    format!("{} {}", c.id, c.kind.describe()),
+                    f(c.theta_deg, 1),
+                    label.into(),
+                    c.caskdrop
+                        .as_ref()
+                        .map_or("-".into(), |p| f(q.of(p), digits)),
+                    c.paper
+                        .as_ref()
+                        .map_or("-".into(), |p| f(q.of_paper(p), digits)),
+                    joined(&q.readings(&c.measured), digits, false),
+                    joined(&c.caskdrop_errors(q), 1, true),
+                    joined(&c.paper_errors(q), 1, true),
+                    flag.clone(),
+                ]);
+            }
+        }
+        for s in &self.summary {
+            t.note(format!(
+                "mean |error| {}: caskdrop {} % ({} cases), paper {} % ({} cases)",
+                s.quantity.label(),
+                f(s.caskdrop_mae, 1),
+                s.caskdrop_cases,
+                f(s.paper_mae, 1),
+                s.paper_cases
+            ));
+        }
+        t.note("two readings (B duration 61/45.2 ms): the error against each; each weighs half in the mean");
+        t.note(format!("measured and paper columns: {}", self.source));
+        if let Some(n) = &self.inferred {
+            t.note(n.clone());
+        }
+        t
+    }
+
+    /// The mean |error| summary as a table (quantity, caskdrop, paper).
+    pub fn summary_table(&self) -> Table {
+        let mut t = Table::new(
+            "mean absolute error over the cases",
+            &["quantity", "caskdrop [%]", "paper [%]"],
+        );
+        for s in &self.summary {
+            t.row(vec![
+                s.quantity.label().into(),
+                f(s.caskdrop_mae, 1),
+                f(s.paper_mae, 1),
+            ]);
+        }
+        t
+    }
+}
+
+/// Run Table 1 (cases A, B, C, D1, D2 of `tests`) on the replica of `full` at the file's test
+/// scale (0.25 by default), scale the results up and compare.
+pub fn validate(
+    full: &Package,
+    tests: &TestsFile,
+    model: Model,
+) -> Result<ValidationReport, ValidationError> {
+    let cases = plan_cases(full, tests, &TABLE1_IDS)?;
+    let s = tests.test_scale();
+    let runner = Runner::new(full, cases.clone(), s, model)?;
+    let preds = runner.predict_base();
+    Ok(ValidationReport::new(full, tests, s, model, &cases, preds))
+}
+
+/// One row of the similitude table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimilitudeRow {
+    /// case id
+    pub id: String,
+    /// quantity
+    pub quantity: Quantity,
+    /// full-size package run directly
+    pub full_scale: Option<f64>,
+    /// the replica run as tested, scaled up
+    pub replica_scaled_up: Option<f64>,
+    /// (replica scaled up - full scale) / full scale x 100: the effect of gravity, which does
+    /// not scale (it is 1 g at both sizes, i.e. 1 g x s full-size equivalent at the replica)
+    pub difference_percent: Option<f64>,
+}
+
+/// Full size run directly against the replica at scale s scaled up (paper section 5: the tests
+/// were quarter scale). Without gravity during the event the two agree exactly; the difference
+/// is the gravity effect.
+pub fn similitude(
+    full: &Package,
+    tests: &TestsFile,
+    model: Model,
+) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
+    let cases = plan_cases(full, tests, &TABLE1_IDS)?;
+    let s = tests.test_scale();
+    let rep = Runner::new(full, cases.clone(), s, model)?.predict_base();
+    let fs = Runner::new(full, cases.clone(), 1.0, model)?.predict_base();
+    let mut rows = Vec::new();
+    let mut t = Table::new(
+        format!(
+            "similitude: {} run at full size directly and at scale {s} scaled up ({} model)",
+            full.name,
+            format!("{model:?}").to_lowercase()
+        ),
+        &[
+            "case",
+            "quantity",
+            "full scale",
+            &format!("scale {s} scaled up"),
+            "difference [%]",
+        ],
+    );
+    for ((c, r), fl) in cases.iter().zip(&rep).zip(&fs) {
+        for q in Quantity::ALL {
+            let a = fl.as_ref().ok().map(|p| q.of(p));
+            let b = r.as_ref().ok().map(|p| q.of(p));
+            let d = match (a, b) {
+                (Some(a), Some(b)) => Some(percent_error(b, a)),
+                _ => None,
+            };
+            let digits = if q == Quantity::Crush { 3 } else { 2 };
+            t.row(vec![
+                format!("{} {}", c.test.id, c.kind.describe()),
+                q.label().into(),
+                a.map_or("RUN FAILED".into(), |x| f(x, digits)),
+                b.map_or("RUN FAILED".into(), |x| f(x, digits)),
+                d.map_or("-".into(), |x| format!("{x:+.2}")),
+            ]);
+            rows.push(SimilitudeRow {
+                id: c.test.id.clone(),
+                quantity: q,
+                full_scale: a,
+                replica_scaled_up: b,
+                difference_percent: d,
+            });
+        }
+    }
+    t.note(format!("replica scaling: a x {s}, crush / {s}, duration / {s}; exact without gravity, so the difference is gravity's effect (the replica's 1 g is {s} g at full size)"));
+    if let Some(n) = inferred_note(full) {
+        t.note(n);
+    }
+    Ok((rows, t))
+}
