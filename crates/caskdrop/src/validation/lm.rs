@@ -37,7 +37,7 @@ impl Default for LmOptions {
             ftol: 1e-10,
             xtol: 1e-7,
             gtol: 1e-10,
-            fd_step: 1e-5,
+            fd_step: 1e-3,
         }
     }
 }
@@ -211,7 +211,8 @@ pub fn levenberg_marquardt<E>(
                 .map(|i| (x[i] + delta[i]).clamp(lo[i], hi[i]))
                 .collect();
             let step = (0..n).map(|i| (xn[i] - x[i]).abs()).fold(0.0, f64::max);
-            if step <= o.xtol {
+            if step == 0.0 {
+                // every component pushes out of an active bound
                 small_step = true;
                 break;
             }
@@ -225,7 +226,9 @@ pub fn levenberg_marquardt<E>(
                     c = cn;
                     lambda = (lambda / 3.0).max(1e-12);
                     accepted = true;
-                    if rel <= o.ftol {
+                    if step <= o.xtol {
+                        small_step = true;
+                    } else if rel <= o.ftol {
                         converged = true;
                         reason = "cost decrease".into();
                     }
@@ -240,7 +243,9 @@ pub fn levenberg_marquardt<E>(
         if small_step {
             converged = true;
             reason = "step size".into();
-            break;
+            if !accepted {
+                break;
+            }
         }
         if !accepted {
             reason = "no step decreases the cost (lambda grew past 1e16)".into();
@@ -248,7 +253,7 @@ pub fn levenberg_marquardt<E>(
         }
         jac = jacobian(&mut f, &x, &r, hi, o.fd_step)?;
         evals += n;
-        if converged {
+        if converged || small_step {
             break;
         }
     }
