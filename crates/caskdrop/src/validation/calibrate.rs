@@ -95,6 +95,11 @@ pub struct CalibrationSpec {
     pub model: Model,
     /// solver settings
     pub lm: LmOptions,
+    /// starting points: every parameter's deck value times each of these factors; the fit
+    /// with the lowest cost wins (the cost is not convex: e.g. the end-drop peak deceleration
+    /// falls, then rises, as the end-core strength grows, because lock-up governs the peak of a
+    /// weak core)
+    pub starts: Vec<f64>,
 }
 
 impl Default for CalibrationSpec {
@@ -106,6 +111,7 @@ impl Default for CalibrationSpec {
             cases: Vec::new(),
             model: Model::Paper,
             lm: LmOptions::default(),
+            starts: vec![1.0, 0.8, 1.25],
         }
     }
 }
@@ -174,8 +180,10 @@ pub struct CalibrationReport {
     pub residuals: Vec<ResidualRow>,
     /// elasticities at the solution (fitted parameters, every zone, the lock-up strains)
     pub sensitivity: Sensitivity,
-    /// solver result (iterations, evaluations, cost, convergence)
+    /// solver result (iterations, evaluations, cost, convergence) of the best start
     pub solver: LmSummary,
+    /// every start: (factor on the deck values, final cost, converged)
+    pub starts: Vec<(f64, f64, bool)>,
     /// Table 1 before the fit (all of Table 1 when the file has it, else the fitted cases)
     pub before: ValidationReport,
     /// Table 1 after the fit
@@ -369,7 +377,35 @@ pub fn calibrate(
         let p = apply(&runner.package, &params, &ties, x);
         residuals(&runner.cases, &runner.predict(&p), &spec.weights)
     };
-    let sol = levenberg_marquardt(eval, &x0, &lo, &hi, &spec.lm)?;
+    let mut best: Option<LmResult> = None;
+    let mut first_err = None;
+    let mut starts = Vec::new();
+    for &m in &spec.starts {
+        let xs: Vec<f64> = x0.iter().map(|x| x + m.ln()).collect();
+        match levenberg_marquardt(eval, &xs, &lo, &hi, &spec.lm) {
+            Ok(r) => {
+                starts.push((m, r.cost, r.converged));
+                if best.as_ref().is_none_or(|b| r.cost < b.cost) {
+                    best = Some(r);
+                }
+            }
+            Err(e) => {
+                starts.push((m, f64::NAN, false));
+                first_err.get_or_insert(e);
+            }
+        }
+    }
+    let sol = match (best, first_err) {
+        (Some(b), _) => b,
+        (None, Some(e)) => return Err(e),
+        (None, None) => {
+            return Err(ValidationError::BadOption {
+                option: "starts",
+                value: String::new(),
+                expected: "at least one starting point".into(),
+            })
+        }
+    };
 
     // confidence intervals from the Jacobian at the solution
     let m = sol.residuals.len();
@@ -453,7 +489,7 @@ pub fn calibrate(
             }
         }
     }
-    let sens = sensitivity(&runner, &fitted_replica, &sens_params, 1e-3)?;
+    let sens = sensitivity(&runner, &fitted_replica, &sens_params, 1e-2)?;
 
     let full_fitted = apply(full, &params, &ties, &sol.x);
     let mut values: Vec<(Param, f64)> = params
@@ -496,6 +532,7 @@ pub fn calibrate(
         residuals: rows,
         sensitivity: sens,
         solver: LmSummary::from(&sol),
+        starts,
         before,
         after,
         package: full_fitted,
@@ -588,6 +625,17 @@ impl CalibrationReport {
             s.evaluations,
             s.initial_cost,
             s.cost
+        ));
+        t.note(format!(
+            "starts (deck values x factor -> final cost): {}",
+            self.starts
+                .iter()
+                .map(|(m, c, ok)| format!(
+                    "x{m} -> {c:.4e}{}",
+                    if *ok { "" } else { " (not converged)" }
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
         ));
         if let Some(n) = &self.after.inferred {
             t.note(n.clone());

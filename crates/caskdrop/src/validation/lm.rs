@@ -26,7 +26,11 @@ pub struct LmOptions {
     pub xtol: f64,
     /// projected-gradient infinity norm for convergence
     pub gtol: f64,
-    /// forward-difference step in x
+    /// forward-difference step in x. The default 1e-2 (in ln p: a 1 % change of the parameter)
+    /// is chosen for the drop problems: their outputs carry small jumps (event times, e.g. a
+    /// 0.4 % flicker of the side-drop separation time) that a 1e-5 step would turn into
+    /// derivatives of several units; at 1e-2 such a jump moves an elasticity by at most 0.4 and
+    /// the truncation error of a smooth response stays near 1 % of its elasticity.
     pub fd_step: f64,
 }
 
@@ -37,7 +41,7 @@ impl Default for LmOptions {
             ftol: 1e-10,
             xtol: 1e-7,
             gtol: 1e-10,
-            fd_step: 1e-3,
+            fd_step: 1e-2,
         }
     }
 }
