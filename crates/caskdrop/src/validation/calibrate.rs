@@ -12,6 +12,7 @@
 //! fit then aims at their mean). The 95 % linearised confidence interval of ln p_j is
 //! +-1.96 sqrt(s^2 (J^T J)^-1_jj), s^2 = 2 C / (m - n) for m residuals and n parameters.
 
+use super::deck_edit::significant;
 use super::lm::{inverse, levenberg_marquardt, normal_equations, LmOptions, LmResult};
 use super::params::{parse_tie, resolve, Param, Tie};
 use super::report::{Quantity, ValidationReport};
@@ -556,8 +557,8 @@ impl CalibrationReport {
             return Err(ValidationError::AtBound {
                 name: q.name.clone(),
                 side: if lower { "lower" } else { "upper" },
-                bound: format!("{}", if lower { q.bounds.0 } else { q.bounds.1 }),
-                value: format!("{}", q.value),
+                bound: significant(if lower { q.bounds.0 } else { q.bounds.1 }, 6),
+                value: significant(q.value, 6),
                 unit: q.unit.clone(),
             });
         }

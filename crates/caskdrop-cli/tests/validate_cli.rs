@@ -1,0 +1,161 @@
+//! `caskdrop validate` and `caskdrop calibrate` end to end: outputs written, errors with a
+//! non-zero exit and a message that names the problem.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn caskdrop(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_caskdrop"))
+        .args(args)
+        .output()
+        .expect("run caskdrop");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!(
+        "caskdrop-validate-cli-{}-{name}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn deck() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/histar100.toml").to_string()
+}
+
+#[test]
+fn validate_writes_csv_json_markdown() {
+    let d = tmp("validate");
+    let (ok, out, err) = caskdrop(&["validate", "--similitude", "--out", d.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(out.contains("caskdrop validate"));
+    assert!(out.contains("geometry inferred"));
+    assert!(out.contains("similitude"));
+    assert!(out.contains("61.0 / 45.2"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("validation.json")).unwrap()).unwrap();
+    let cases = json["validation"]["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 5);
+    assert!(cases[0]["caskdrop"]["decel_g"].as_f64().unwrap() > 0.0);
+    assert_eq!(json["similitude"].as_array().unwrap().len(), 15);
+    let csv = std::fs::read_to_string(d.join("validation.csv")).unwrap();
+    assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count(), 16);
+    let md = std::fs::read_to_string(d.join("validation.md")).unwrap();
+    assert!(md.contains("| D2 slapdown, secondary impact |"));
+}
+
+#[test]
+fn calibrate_writes_a_deck_that_validates() {
+    let d = tmp("calibrate");
+    let out_deck = d.join("cal.toml");
+    let (ok, out, err) = caskdrop(&[
+        "calibrate",
+        &deck(),
+        "--fit",
+        "zone.E,zone.S",
+        "--cases",
+        "A,C",
+        "--out",
+        out_deck.to_str().unwrap(),
+    ]);
+    assert!(ok, "{out}\n{err}");
+    assert!(out.contains("zone.E") && out.contains("psi"));
+    let text = std::fs::read_to_string(&out_deck).unwrap();
+    assert!(text.starts_with("# Calibrated from"));
+    assert!(text.contains("--fit zone.E,zone.S --cases A,C"));
+    assert!(text.contains("# aluminium honeycomb, Type 5052"));
+    let (ok, _, err) = caskdrop(&["validate", out_deck.to_str().unwrap()]);
+    assert!(ok, "{err}");
+}
+
+#[test]
+fn errors_exit_non_zero_with_a_message() {
+    let d = tmp("errors");
+    // unknown parameter
+    let (ok, _, err) = caskdrop(&["calibrate", &deck(), "--fit", "zone.Q"]);
+    assert!(!ok);
+    assert!(err.contains("unknown parameter 'zone.Q'"), "{err}");
+    // a tests file with a missing case
+    let mut v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/table1.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    v["cases"]
+        .as_array_mut()
+        .unwrap()
+        .retain(|c| c["id"] != "C");
+    let f = d.join("no-c.json");
+    std::fs::write(&f, v.to_string()).unwrap();
+    let (ok, _, err) = caskdrop(&["validate", "--tests", f.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(err.contains("case C") && err.contains("missing"), "{err}");
+    // a CG-over-corner angle that does not fit the deck
+    for c in v["cases"].as_array_mut().unwrap() {
+        if c["id"] == "B" {
+            c["theta_deg"] = 55.0.into();
+        }
+    }
+    let f = d.join("bad-b.json");
+    std::fs::write(&f, v.to_string()).unwrap();
+    let (ok, _, err) = caskdrop(&[
+        "calibrate",
+        &deck(),
+        "--tests",
+        f.to_str().unwrap(),
+        "--fit",
+        "zone.K",
+        "--cases",
+        "B",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("does not fit the deck"), "{err}");
+    // a parameter on its bound: a measured end-drop crush of 0.05 in
+    let mut v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/table1.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    v["cases"][0]["measured"]["crush_in"] = 0.05.into();
+    let f = d.join("tiny-crush.json");
+    std::fs::write(&f, v.to_string()).unwrap();
+    let (ok, out, err) = caskdrop(&[
+        "calibrate",
+        &deck(),
+        "--tests",
+        f.to_str().unwrap(),
+        "--fit",
+        "zone.E",
+        "--cases",
+        "A",
+        "--weights",
+        "decel=0,crush=1,duration=0",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("hit its upper bound"), "{err}");
+    assert!(out.contains("AT UPPER BOUND"), "{out}");
+    // bad weights
+    let (ok, _, err) = caskdrop(&[
+        "calibrate",
+        &deck(),
+        "--fit",
+        "zone.E",
+        "--weights",
+        "decel=x",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("--weights"), "{err}");
+}
