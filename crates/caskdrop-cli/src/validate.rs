@@ -191,6 +191,14 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
             .collect();
         let mut header = vec![
             format!("Calibrated from {name} by: {}", cmd.join(" ")),
+            format!(
+                "Fitted with the {m} slapdown model; compare with: caskdrop validate {} --model {m}",
+                out.display(),
+                m = match a.model {
+                    ModelArg::Paper => "paper",
+                    ModelArg::Planar => "planar",
+                }
+            ),
             "Fitted values (the rest of the deck is unchanged):".to_string(),
         ];
         for q in &rep.params {

@@ -101,6 +101,9 @@ pub struct CalibrationSpec {
     /// falls, then rises, as the end-core strength grows, because lock-up governs the peak of a
     /// weak core)
     pub starts: Vec<f64>,
+    /// further starting points scattered over [deck / 2, deck x 2] in every parameter (a Halton
+    /// sequence in ln p, deterministic)
+    pub scatter: usize,
 }
 
 impl Default for CalibrationSpec {
@@ -113,6 +116,7 @@ impl Default for CalibrationSpec {
             model: Model::Paper,
             lm: LmOptions::default(),
             starts: vec![1.0, 0.8, 1.25],
+            scatter: 6,
         }
     }
 }
@@ -183,8 +187,8 @@ pub struct CalibrationReport {
     pub sensitivity: Sensitivity,
     /// solver result (iterations, evaluations, cost, convergence) of the best start
     pub solver: LmSummary,
-    /// every start: (factor on the deck values, final cost, converged)
-    pub starts: Vec<(f64, f64, bool)>,
+    /// every start: (label: factor on the deck values or scatter point, final cost, converged)
+    pub starts: Vec<(String, f64, bool)>,
     /// Table 1 before the fit (all of Table 1 when the file has it, else the fitted cases)
     pub before: ValidationReport,
     /// Table 1 after the fit
@@ -378,20 +382,37 @@ pub fn calibrate(
         let p = apply(&runner.package, &params, &ties, x);
         residuals(&runner.cases, &runner.predict(&p), &spec.weights)
     };
+    let n = params.len();
     let mut best: Option<LmResult> = None;
     let mut first_err = None;
     let mut starts = Vec::new();
-    for &m in &spec.starts {
-        let xs: Vec<f64> = x0.iter().map(|x| x + m.ln()).collect();
+    let mut points: Vec<(String, Vec<f64>)> = spec
+        .starts
+        .iter()
+        .map(|m| (format!("x{m}"), x0.iter().map(|x| x + m.ln()).collect()))
+        .collect();
+    for k in 1..=spec.scatter {
+        let u: Vec<f64> = (0..n)
+            .map(|j| halton(k, PRIMES[j % PRIMES.len()]))
+            .collect();
+        points.push((
+            format!("scatter {k}"),
+            x0.iter()
+                .zip(&u)
+                .map(|(x, u)| x + (2.0 * u - 1.0) * std::f64::consts::LN_2)
+                .collect(),
+        ));
+    }
+    for (label, xs) in points {
         match levenberg_marquardt(eval, &xs, &lo, &hi, &spec.lm) {
             Ok(r) => {
-                starts.push((m, r.cost, r.converged));
+                starts.push((label, r.cost, r.converged));
                 if best.as_ref().is_none_or(|b| r.cost < b.cost) {
                     best = Some(r);
                 }
             }
             Err(e) => {
-                starts.push((m, f64::NAN, false));
+                starts.push((label, f64::NAN, false));
                 first_err.get_or_insert(e);
             }
         }
@@ -410,7 +431,6 @@ pub fn calibrate(
 
     // confidence intervals from the Jacobian at the solution
     let m = sol.residuals.len();
-    let n = params.len();
     let (jtj, _) = normal_equations(&sol.jacobian, &sol.residuals);
     let cov = (m > n)
         .then(|| inverse(&jtj))
@@ -540,6 +560,21 @@ pub fn calibrate(
     })
 }
 
+const PRIMES: [usize; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
+
+/// The k-th element (k >= 1) of the van der Corput sequence in base `b`: the digits of k in
+/// base b mirrored about the radix point, in (0, 1). One base per dimension gives the Halton
+/// sequence.
+pub fn halton(mut k: usize, b: usize) -> f64 {
+    let (mut f, mut r) = (1.0, 0.0);
+    while k > 0 {
+        f /= b as f64;
+        r += f * (k % b) as f64;
+        k /= b;
+    }
+    r
+}
+
 impl CalibrationReport {
     /// The errors a calibration can end in after running: not converged, or a parameter on its
     /// bound.
@@ -628,11 +663,11 @@ impl CalibrationReport {
             s.cost
         ));
         t.note(format!(
-            "starts (deck values x factor -> final cost): {}",
+            "starts (deck values x factor, or scattered over deck / 2 .. deck x 2; final cost): {}",
             self.starts
                 .iter()
                 .map(|(m, c, ok)| format!(
-                    "x{m} -> {c:.4e}{}",
+                    "{m} -> {c:.4e}{}",
                     if *ok { "" } else { " (not converged)" }
                 ))
                 .collect::<Vec<_>>()
