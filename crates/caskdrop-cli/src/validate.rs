@@ -5,9 +5,10 @@ use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
 use caskdrop::dynamics::Model;
 use caskdrop::package::Package;
+use caskdrop::pipeline::DropOptions;
 use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
 use caskdrop::validation::deck_edit::calibrated_deck;
-use caskdrop::validation::report::{similitude, validate};
+use caskdrop::validation::report::{similitude_with, validate_with};
 use caskdrop::validation::tests_file::TestsFile;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -41,6 +42,9 @@ pub struct ValidateArgs {
     /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
     #[arg(long, value_enum, default_value = "paper")]
     model: ModelArg,
+    /// friction at the target (planar model): none, stick (no-slip pivot, as the paper) or mu=0.3
+    #[arg(long, default_value = "none")]
+    friction: String,
     /// also run every test at full size and compare with the scaled-up test article
     #[arg(long)]
     similitude: bool,
@@ -74,6 +78,9 @@ pub struct CalibrateArgs {
     /// slapdown model
     #[arg(long, value_enum, default_value = "paper")]
     model: ModelArg,
+    /// friction at the target (planar model): none, stick or mu=0.3
+    #[arg(long, default_value = "none")]
+    friction: String,
     /// write the calibrated deck here (comments and layout kept)
     #[arg(long)]
     out: Option<PathBuf>,
@@ -114,11 +121,16 @@ fn write(path: &Path, text: &str) -> Result<()> {
 pub fn run_validate(a: &ValidateArgs) -> Result<()> {
     let (p, _, _) = load_deck_text(&a.deck)?;
     let tests = load_tests(&a.tests)?;
-    let rep = validate(&p, &tests, a.model.into())?;
+    let o = DropOptions {
+        model: a.model.into(),
+        friction: crate::parse_friction(&a.friction)?,
+        ..DropOptions::default()
+    };
+    let rep = validate_with(&p, &tests, &o)?;
     let t = rep.table();
     println!("{}", t.to_text());
     let sim = if a.similitude {
-        let (rows, st) = similitude(&p, &tests, a.model.into())?;
+        let (rows, st) = similitude_with(&p, &tests, &o)?;
         println!("{}", st.to_text());
         Some((rows, st))
     } else {
@@ -160,6 +172,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         weights: Weights::parse(&a.weights)?,
         cases: a.cases.clone(),
         model: a.model.into(),
+        friction: crate::parse_friction(&a.friction)?,
         ..CalibrationSpec::default()
     };
     let rep = calibrate(&p, &tests, &spec)?;
@@ -192,8 +205,9 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         let mut header = vec![
             format!("Calibrated from {name} by: {}", cmd.join(" ")),
             format!(
-                "Fitted with the {m} slapdown model; compare with: caskdrop validate {} --model {m}",
+                "Fitted with the {m} slapdown model, friction {f}; compare with: caskdrop validate {} --model {m} --friction {f}",
                 out.display(),
+                f = a.friction,
                 m = match a.model {
                     ModelArg::Paper => "paper",
                     ModelArg::Planar => "planar",

@@ -15,12 +15,14 @@
 use super::deck_edit::significant;
 use super::lm::{inverse, levenberg_marquardt, normal_equations, LmOptions, LmResult};
 use super::params::{parse_tie, resolve, Param, Tie};
+use super::report::friction_text;
 use super::report::{Quantity, ValidationReport};
 use super::runner::{plan_cases, PlannedCase, Prediction, Runner};
 use super::tests_file::{TestsFile, TABLE1_IDS};
 use super::ValidationError;
-use crate::dynamics::Model;
+use crate::dynamics::{Friction, Model};
 use crate::package::Package;
+use crate::pipeline::DropOptions;
 use crate::report::table::{f, Table};
 use serde::Serialize;
 
@@ -94,6 +96,8 @@ pub struct CalibrationSpec {
     pub cases: Vec<String>,
     /// slapdown model
     pub model: Model,
+    /// friction at the target (planar model)
+    pub friction: Friction,
     /// solver settings
     pub lm: LmOptions,
     /// starting points: every parameter's deck value times each of these factors; the fit
@@ -114,6 +118,7 @@ impl Default for CalibrationSpec {
             weights: Weights::default(),
             cases: Vec::new(),
             model: Model::Paper,
+            friction: Friction::None,
             lm: LmOptions::default(),
             starts: vec![1.0, 0.8, 1.25],
             scatter: 6,
@@ -366,7 +371,12 @@ pub fn calibrate(
     let id_refs: Vec<&str> = ids.iter().map(String::as_str).collect();
     let cases = plan_cases(full, tests, &id_refs)?;
     let s = tests.test_scale();
-    let runner = Runner::new(full, cases.clone(), s, spec.model)?;
+    let opts = DropOptions {
+        model: spec.model,
+        friction: spec.friction,
+        ..DropOptions::default()
+    };
+    let runner = Runner::with_options(full, cases.clone(), s, opts)?;
     let x0: Vec<f64> = params.iter().map(|q| q.get(full).ln()).collect();
     let lo: Vec<f64> = params.iter().map(|q| q.lower.ln()).collect();
     let hi: Vec<f64> = params.iter().map(|q| q.upper.ln()).collect();
@@ -528,12 +538,14 @@ pub fn calibrate(
         let refs: Vec<&str> = rep_ids.iter().map(String::as_str).collect();
         plan_cases(full, tests, &refs)
             .ok()
-            .map(|c| Runner::new(full, c, s, spec.model))
+            .map(|c| Runner::with_options(full, c, s, opts))
             .transpose()?
     };
     let rr = rep_runner.as_ref().unwrap_or(&runner);
-    let before = ValidationReport::new(full, tests, s, spec.model, &rr.cases, rr.predict_base());
-    let after = ValidationReport::new(
+    let mut before =
+        ValidationReport::new(full, tests, s, spec.model, &rr.cases, rr.predict_base());
+    before.friction = friction_text(spec.friction);
+    let mut after = ValidationReport::new(
         &full_fitted,
         tests,
         s,
@@ -541,6 +553,7 @@ pub fn calibrate(
         &rr.cases,
         rr.predict(&apply(&rr.package, &params, &ties, &sol.x)),
     );
+    after.friction = friction_text(spec.friction);
     Ok(CalibrationReport {
         params: fitted,
         ties: ties

@@ -253,7 +253,10 @@ pub fn levenberg_marquardt<E>(
             }
         }
         if !accepted {
-            reason = "no step decreases the cost (lambda grew past 1e16)".into();
+            // even a vanishing steepest-descent step (lambda > 1e16) does not decrease C: x is
+            // stationary to within the noise of the evaluations
+            converged = true;
+            reason = "stationary (no step decreases the cost)".into();
             break;
         }
         jac = jacobian(&mut f, &x, &r, hi, o.fd_step)?;

@@ -12,6 +12,7 @@ use super::tests_file::{CaseKind, Quantities, TestsFile, TABLE1_IDS};
 use super::ValidationError;
 use crate::dynamics::Model;
 use crate::package::Package;
+use crate::pipeline::DropOptions;
 use crate::report::fd::inferred_note;
 use crate::report::table::{f, Table};
 use serde::Serialize;
@@ -221,6 +222,8 @@ pub struct ValidationReport {
     pub scale: f64,
     /// slapdown model
     pub model: Model,
+    /// friction at the target (planar model), as text
+    pub friction: String,
     /// the cases
     pub cases: Vec<CaseResult>,
     /// mean absolute errors
@@ -264,6 +267,7 @@ impl ValidationReport {
             source: tests.source.clone(),
             scale,
             model,
+            friction: String::from("none"),
             summary: summarize(&cases),
             cases,
         }
@@ -273,9 +277,10 @@ impl ValidationReport {
     /// and a flag (bottoming, failed run). Notes: the summary, the source, "geometry inferred".
     pub fn table(&self) -> Table {
         self.table_titled(&format!(
-            "caskdrop validate: {} against Table 1, {} model, test article at scale {} (9 m drop) scaled to full size",
+            "caskdrop validate: {} against Table 1, {} model, friction {}, test article at scale {} (9 m drop) scaled to full size",
             self.package,
             format!("{:?}", self.model).to_lowercase(),
+            self.friction,
             self.scale
         ))
     }
@@ -374,11 +379,35 @@ pub fn validate(
     tests: &TestsFile,
     model: Model,
 ) -> Result<ValidationReport, ValidationError> {
+    let o = DropOptions {
+        model,
+        ..DropOptions::default()
+    };
+    validate_with(full, tests, &o)
+}
+
+/// [`validate`] with every drop option given (model, friction at the target, tolerances).
+pub fn validate_with(
+    full: &Package,
+    tests: &TestsFile,
+    o: &DropOptions,
+) -> Result<ValidationReport, ValidationError> {
     let cases = plan_cases(full, tests, &TABLE1_IDS)?;
     let s = tests.test_scale();
-    let runner = Runner::new(full, cases.clone(), s, model)?;
+    let runner = Runner::with_options(full, cases.clone(), s, *o)?;
     let preds = runner.predict_base();
-    Ok(ValidationReport::new(full, tests, s, model, &cases, preds))
+    let mut r = ValidationReport::new(full, tests, s, o.model, &cases, preds);
+    r.friction = friction_text(o.friction);
+    Ok(r)
+}
+
+/// Friction as text: none, stick, mu=0.3.
+pub fn friction_text(f: crate::dynamics::Friction) -> String {
+    match f {
+        crate::dynamics::Friction::None => "none".into(),
+        crate::dynamics::Friction::Stick => "stick".into(),
+        crate::dynamics::Friction::Coulomb(mu) => format!("mu={mu}"),
+    }
 }
 
 /// One row of the similitude table.
@@ -405,10 +434,24 @@ pub fn similitude(
     tests: &TestsFile,
     model: Model,
 ) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
+    let o = DropOptions {
+        model,
+        ..DropOptions::default()
+    };
+    similitude_with(full, tests, &o)
+}
+
+/// [`similitude`] with every drop option given.
+pub fn similitude_with(
+    full: &Package,
+    tests: &TestsFile,
+    o: &DropOptions,
+) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
+    let model = o.model;
     let cases = plan_cases(full, tests, &TABLE1_IDS)?;
     let s = tests.test_scale();
-    let rep = Runner::new(full, cases.clone(), s, model)?.predict_base();
-    let fs = Runner::new(full, cases.clone(), 1.0, model)?.predict_base();
+    let rep = Runner::with_options(full, cases.clone(), s, *o)?.predict_base();
+    let fs = Runner::with_options(full, cases.clone(), 1.0, *o)?.predict_base();
     let mut rows = Vec::new();
     let mut t = Table::new(
         format!(

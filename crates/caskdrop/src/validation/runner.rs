@@ -193,21 +193,32 @@ pub struct Runner {
 }
 
 impl Runner {
-    /// Build the runner for `cases` on the replica of `full` at `scale` (1 runs full size).
+    /// Build the runner for `cases` on the replica of `full` at `scale` (1 runs full size), with
+    /// slapdown model `model` and the default drop options (frictionless target).
     pub fn new(
         full: &Package,
         cases: Vec<PlannedCase>,
         scale: f64,
         model: Model,
     ) -> Result<Runner, ValidationError> {
+        let options = DropOptions {
+            model,
+            ..DropOptions::default()
+        };
+        Runner::with_options(full, cases, scale, options)
+    }
+
+    /// [`Runner::new`] with every drop option given (model, friction, tolerance, table step).
+    pub fn with_options(
+        full: &Package,
+        cases: Vec<PlannedCase>,
+        scale: f64,
+        options: DropOptions,
+    ) -> Result<Runner, ValidationError> {
         let package = if scale == 1.0 {
             full.clone()
         } else {
             full.scaled(scale)
-        };
-        let options = DropOptions {
-            model,
-            ..DropOptions::default()
         };
         let single = single_impact_angle(&package);
         let mut groups: Vec<(f64, Vec<usize>)> = Vec::new();
