@@ -1,6 +1,7 @@
 //! Timing of `validate` (Table 1 on the quarter-scale article, areas included) and of a
-//! four-parameter `calibrate` (zone E, K, S and the dynamic slope b on all of Table 1, three
-//! starts). Plain harness, std::time: `cargo bench -p caskdrop --bench validation`.
+//! four-parameter `calibrate` (zone E, K, S and the dynamic slope b on all of Table 1, nine
+//! starts: three uniform factors and six scattered). Plain harness, std::time:
+//! `cargo bench -p caskdrop --bench validation`.
 //! Aim: a few seconds each on the 2-core machine.
 
 use caskdrop::dynamics::Model;
@@ -31,7 +32,7 @@ fn main() {
     let c = t0.elapsed().as_secs_f64();
     println!(
         "calibrate (4 parameters, 5 cases, {} starts): {c:.3} s, {} evaluations in the best start ({:.1} ms an evaluation of the 4 drops)",
-        spec.starts.len(),
+        rep.starts.len(),
         rep.solver.evaluations,
         c * 1e3 / rep.starts.len() as f64 / rep.solver.evaluations.max(1) as f64
     );
