@@ -193,7 +193,7 @@ pub struct CalibrationReport {
     /// solver result (iterations, evaluations, cost, convergence) of the best start
     pub solver: LmSummary,
     /// every start: (label: factor on the deck values or scatter point, final cost, converged)
-    pub starts: Vec<(String, f64, bool)>,
+    pub starts: Vec<StartOutcome>,
     /// Table 1 before the fit (all of Table 1 when the file has it, else the fitted cases)
     pub before: ValidationReport,
     /// Table 1 after the fit
@@ -317,14 +317,12 @@ fn report_cases(tests: &TestsFile, fitted: &[String]) -> Vec<String> {
     }
 }
 
-/// Fit `spec.fit` of deck `full` to the cases `spec.cases` of `tests` (run at the file's test
-/// scale, compared full size). Returns the report even when the fit did not converge or a
-/// parameter ended on a bound; [`CalibrationReport::check`] turns those into errors.
-pub fn calibrate(
+/// Resolve the fitted parameters and the ties, refusing a parameter named twice or one both
+/// fitted and tied.
+fn resolve_all(
     full: &Package,
-    tests: &TestsFile,
     spec: &CalibrationSpec,
-) -> Result<CalibrationReport, ValidationError> {
+) -> Result<(Vec<Param>, Vec<Tie>), ValidationError> {
     if spec.fit.is_empty() {
         return Err(ValidationError::BadOption {
             option: "--fit",
@@ -351,70 +349,69 @@ pub fn calibrate(
         .iter()
         .map(|t| parse_tie(full, t))
         .collect::<Result<Vec<_>, _>>()?;
-    for t in &ties {
-        if params.iter().any(|q| q.name == t.follower.name) {
-            return Err(ValidationError::BadOption {
-                option: "--tie",
-                value: format!("{}={}", t.follower.name, t.leader.name),
-                expected: format!(
-                    "{} is tied, so it cannot also be fitted; drop it from --fit",
-                    t.follower.name
-                ),
-            });
-        }
+    if let Some(t) = ties
+        .iter()
+        .find(|t| params.iter().any(|q| q.name == t.follower.name))
+    {
+        return Err(ValidationError::BadOption {
+            option: "--tie",
+            value: format!("{}={}", t.follower.name, t.leader.name),
+            expected: format!(
+                "{} is tied, so it cannot also be fitted; drop it from --fit",
+                t.follower.name
+            ),
+        });
     }
-    let ids: Vec<String> = if spec.cases.is_empty() {
-        TABLE1_IDS.iter().map(|s| s.to_string()).collect()
-    } else {
-        spec.cases.clone()
-    };
-    let id_refs: Vec<&str> = ids.iter().map(String::as_str).collect();
-    let cases = plan_cases(full, tests, &id_refs)?;
-    let s = tests.test_scale();
-    let opts = DropOptions {
-        model: spec.model,
-        friction: spec.friction,
-        ..DropOptions::default()
-    };
-    let runner = Runner::with_options(full, cases.clone(), s, opts)?;
-    let x0: Vec<f64> = params.iter().map(|q| q.get(full).ln()).collect();
-    let lo: Vec<f64> = params.iter().map(|q| q.lower.ln()).collect();
-    let hi: Vec<f64> = params.iter().map(|q| q.upper.ln()).collect();
-    for (q, x) in params.iter().zip(&x0) {
-        if !x.is_finite() {
+    for q in &params {
+        if !(q.get(full).is_finite() && q.get(full) > 0.0) {
             return Err(ValidationError::BadParameter {
                 name: q.name.clone(),
                 reason: "its starting value must be positive".into(),
             });
         }
     }
-    let eval = |x: &[f64]| -> Result<Vec<f64>, ValidationError> {
-        let p = apply(&runner.package, &params, &ties, x);
-        residuals(&runner.cases, &runner.predict(&p), &spec.weights)
-    };
-    let n = params.len();
-    let mut best: Option<LmResult> = None;
-    let mut first_err = None;
-    let mut starts = Vec::new();
-    let mut points: Vec<(String, Vec<f64>)> = spec
-        .starts
+    Ok((params, ties))
+}
+
+/// Starting points in ln p: x0 + ln(m) for each factor m, then `scatter` Halton points
+/// x0 + (2 u - 1) ln 2 (deck / 2 .. deck x 2), each with a label.
+pub fn start_points(x0: &[f64], factors: &[f64], scatter: usize) -> Vec<(String, Vec<f64>)> {
+    let mut points: Vec<(String, Vec<f64>)> = factors
         .iter()
         .map(|m| (format!("x{m}"), x0.iter().map(|x| x + m.ln()).collect()))
         .collect();
-    for k in 1..=spec.scatter {
-        let u: Vec<f64> = (0..n)
-            .map(|j| halton(k, PRIMES[j % PRIMES.len()]))
-            .collect();
+    for k in 1..=scatter {
         points.push((
             format!("scatter {k}"),
             x0.iter()
-                .zip(&u)
-                .map(|(x, u)| x + (2.0 * u - 1.0) * std::f64::consts::LN_2)
+                .enumerate()
+                .map(|(j, x)| {
+                    let u = halton(k, PRIMES[j % PRIMES.len()]);
+                    x + (2.0 * u - 1.0) * std::f64::consts::LN_2
+                })
                 .collect(),
         ));
     }
+    points
+}
+
+/// One start's (label, final cost, converged).
+pub type StartOutcome = (String, f64, bool);
+
+/// Run the solver from every start and keep the lowest cost; every start's (label, cost,
+/// converged). An error only when every start failed.
+fn best_of<E>(
+    eval: impl Fn(&[f64]) -> Result<Vec<f64>, E> + Copy,
+    points: Vec<(String, Vec<f64>)>,
+    lo: &[f64],
+    hi: &[f64],
+    o: &LmOptions,
+) -> Result<(Option<LmResult>, Vec<StartOutcome>), E> {
+    let mut best: Option<LmResult> = None;
+    let mut first_err = None;
+    let mut starts = Vec::new();
     for (label, xs) in points {
-        match levenberg_marquardt(eval, &xs, &lo, &hi, &spec.lm) {
+        match levenberg_marquardt(eval, &xs, lo, hi, o) {
             Ok(r) => {
                 starts.push((label, r.cost, r.converged));
                 if best.as_ref().is_none_or(|b| r.cost < b.cost) {
@@ -427,26 +424,28 @@ pub fn calibrate(
             }
         }
     }
-    let sol = match (best, first_err) {
-        (Some(b), _) => b,
-        (None, Some(e)) => return Err(e),
-        (None, None) => {
-            return Err(ValidationError::BadOption {
-                option: "starts",
-                value: String::new(),
-                expected: "at least one starting point".into(),
-            })
-        }
-    };
+    match (best, first_err) {
+        (None, Some(e)) => Err(e),
+        (b, _) => Ok((b, starts)),
+    }
+}
 
-    // confidence intervals from the Jacobian at the solution
-    let m = sol.residuals.len();
+/// Fitted values, 95 % linearised intervals ln p_j +- 1.96 sqrt(s^2 (J^T J)^-1_jj) with
+/// s^2 = 2 C / (m - n), and bound flags.
+fn fitted_params(
+    params: &[Param],
+    sol: &LmResult,
+    x0: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+) -> Vec<FittedParam> {
+    let (m, n) = (sol.residuals.len(), params.len());
     let (jtj, _) = normal_equations(&sol.jacobian, &sol.residuals);
     let cov = (m > n)
         .then(|| inverse(&jtj))
         .flatten()
         .map(|inv| (inv, 2.0 * sol.cost / (m - n) as f64));
-    let fitted: Vec<FittedParam> = params
+    params
         .iter()
         .enumerate()
         .map(|(j, q)| {
@@ -476,51 +475,110 @@ pub fn calibrate(
                 at_bound,
             }
         })
-        .collect();
+        .collect()
+}
 
-    let fitted_replica = apply(&runner.package, &params, &ties, &sol.x);
-    let preds = runner.predict(&fitted_replica);
+/// Residual rows (per case, quantity and reading) of `preds` against the cases.
+fn residual_rows(
+    cases: &[PlannedCase],
+    preds: &[Result<Prediction, String>],
+    w: &Weights,
+) -> Vec<ResidualRow> {
     let mut rows = Vec::new();
-    for (c, p) in runner.cases.iter().zip(&preds) {
-        if let Ok(p) = p {
-            for q in Quantity::ALL {
-                let ms = q.readings(&c.test.measured);
-                let w = spec.weights.of(q) / ms.len() as f64;
-                for mv in ms {
-                    rows.push(ResidualRow {
-                        id: c.test.id.clone(),
-                        quantity: q,
-                        predicted: q.of(p),
-                        measured: mv,
-                        error_percent: (q.of(p) - mv) / mv * 100.0,
-                        weight: w,
-                    });
-                }
+    for (c, p) in cases.iter().zip(preds) {
+        let Ok(p) = p else { continue };
+        for q in Quantity::ALL {
+            let ms = q.readings(&c.test.measured);
+            let wq = w.of(q) / ms.len() as f64;
+            for mv in ms {
+                rows.push(ResidualRow {
+                    id: c.test.id.clone(),
+                    quantity: q,
+                    predicted: q.of(p),
+                    measured: mv,
+                    error_percent: (q.of(p) - mv) / mv * 100.0,
+                    weight: wq,
+                });
             }
         }
     }
-    // sensitivity to the fitted parameters, every zone strength and each lock-up strain
-    let mut sens_params = params.clone();
-    let mut extra: Vec<String> = full.limiters[0]
+    rows
+}
+
+/// The fitted parameters, then every zone strength and each material's lock-up strain not
+/// already among them (for the sensitivity table).
+fn sensitivity_params(full: &Package, params: &[Param]) -> Vec<Param> {
+    let mut out = params.to_vec();
+    let zones = full.limiters[0]
         .geometry
         .zones
         .zones
         .iter()
-        .map(|z| format!("zone.{}", z.name))
-        .collect();
-    extra.extend(
-        full.materials
-            .iter()
-            .map(|m| format!("{}.lockup_strain", m.name)),
-    );
-    for e in extra {
+        .map(|z| format!("zone.{}", z.name));
+    let locks = full
+        .materials
+        .iter()
+        .map(|m| format!("{}.lockup_strain", m.name));
+    for e in zones.chain(locks) {
         if let Ok(q) = resolve(full, &e) {
-            if !sens_params.iter().any(|x| x.name == q.name) {
-                sens_params.push(q);
+            if !out.iter().any(|x| x.name == q.name) {
+                out.push(q);
             }
         }
     }
-    let sens = sensitivity(&runner, &fitted_replica, &sens_params, 1e-2)?;
+    out
+}
+
+/// Fit `spec.fit` of deck `full` to the cases `spec.cases` of `tests` (run at the file's test
+/// scale, compared full size). Returns the report even when the fit did not converge or a
+/// parameter ended on a bound; [`CalibrationReport::check`] turns those into errors.
+pub fn calibrate(
+    full: &Package,
+    tests: &TestsFile,
+    spec: &CalibrationSpec,
+) -> Result<CalibrationReport, ValidationError> {
+    let (params, ties) = resolve_all(full, spec)?;
+    let ids: Vec<String> = if spec.cases.is_empty() {
+        TABLE1_IDS.iter().map(|s| s.to_string()).collect()
+    } else {
+        spec.cases.clone()
+    };
+    let id_refs: Vec<&str> = ids.iter().map(String::as_str).collect();
+    let cases = plan_cases(full, tests, &id_refs)?;
+    let s = tests.test_scale();
+    let opts = DropOptions {
+        model: spec.model,
+        friction: spec.friction,
+        ..DropOptions::default()
+    };
+    let runner = Runner::with_options(full, cases, s, opts)?;
+    let x0: Vec<f64> = params.iter().map(|q| q.get(full).ln()).collect();
+    let lo: Vec<f64> = params.iter().map(|q| q.lower.ln()).collect();
+    let hi: Vec<f64> = params.iter().map(|q| q.upper.ln()).collect();
+    let eval = |x: &[f64]| -> Result<Vec<f64>, ValidationError> {
+        let p = apply(&runner.package, &params, &ties, x);
+        residuals(&runner.cases, &runner.predict(&p), &spec.weights)
+    };
+    let points = start_points(&x0, &spec.starts, spec.scatter);
+    let (sol, starts) = best_of(eval, points, &lo, &hi, &spec.lm)?;
+    let sol = sol.ok_or_else(|| ValidationError::BadOption {
+        option: "starts",
+        value: String::new(),
+        expected: "at least one starting point".into(),
+    })?;
+    let fitted = fitted_params(&params, &sol, &x0, &lo, &hi);
+    let fitted_replica = apply(&runner.package, &params, &ties, &sol.x);
+    let rows = residual_rows(
+        &runner.cases,
+        &runner.predict(&fitted_replica),
+        &spec.weights,
+    );
+    let sens = sensitivity(
+        &runner,
+        &fitted_replica,
+        &sensitivity_params(full, &params),
+        1e-2,
+    )?;
 
     let full_fitted = apply(full, &params, &ties, &sol.x);
     let mut values: Vec<(Param, f64)> = params

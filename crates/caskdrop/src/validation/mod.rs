@@ -10,7 +10,7 @@
 //!   to the measurements, and the calibrated deck written back with its comments.
 //!
 //! ```no_run
-//! use caskdrop::validation::{tests_file::TestsFile, runner::Runner, report::validate};
+//! use caskdrop::validation::{report::validate, tests_file::TestsFile};
 //! let package = caskdrop::deck::builtin_example().unwrap();
 //! let tests = TestsFile::builtin().unwrap();
 //! let report = validate(&package, &tests, caskdrop::dynamics::Model::Paper).unwrap();
