@@ -62,7 +62,7 @@ pub struct CalibrateArgs {
     #[arg(long)]
     tests: Option<PathBuf>,
     /// parameters to fit, comma-separated: zone.E, zone.K, zone.S (zone crush strengths, both
-    /// limiters), dynamic.a, dynamic.b (or MATERIAL.dynamic.b), lockup_strain
+    /// limiters), dynamic.a, dynamic.b (or MATERIAL.dynamic.b), lockup_strain, lockup_stiffness
     #[arg(long, value_delimiter = ',', required = true)]
     fit: Vec<String>,
     /// cases fitted, comma-separated (default: all of Table 1, A,B,C,D1,D2)

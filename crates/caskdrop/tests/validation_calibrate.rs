@@ -100,11 +100,13 @@ fn calibrated_deck_keeps_comments_and_parses_to_the_values() {
         (resolve(&p, "zone.E").unwrap(), 2345.5 * PSI),
         (resolve(&p, "dynamic.b").unwrap(), 0.0234567),
         (resolve(&p, "lockup_strain").unwrap(), 0.71),
+        (resolve(&p, "al5052.lockup_stiffness").unwrap(), 35.5),
     ];
     let text = calibrated_deck(HISTAR100_TOML, &vals, &["made by a test".into()]).unwrap();
     assert!(text.starts_with("# made by a test\n"));
     assert!(text.contains("crush_strength = \"2345.500 psi\"        # not published: starting value of the calibration"));
     assert!(text.contains("lockup_strain = 0.71"));
+    assert!(text.contains("lockup_stiffness = 35.5"));
     assert!(text.contains("# aluminium honeycomb, Type 5052"));
     let back = parse_deck(&text, "calibrated", None).unwrap();
     for (q, v) in &vals {

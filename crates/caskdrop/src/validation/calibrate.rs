@@ -685,7 +685,9 @@ impl CalibrationReport {
             &["parameter", "unit", "start", "fitted", "95 % CI (linearised)", "bounds", "note"],
         );
         let g = |x: f64| {
-            if x.abs() >= 100.0 {
+            if x.abs() >= 1e6 || (x != 0.0 && x.abs() < 1e-4) {
+                format!("{x:.3e}")
+            } else if x.abs() >= 100.0 {
                 f(x, 1)
             } else {
                 format!("{x:.5}")

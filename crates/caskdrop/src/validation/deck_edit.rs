@@ -57,7 +57,7 @@ fn set_in(item: &mut Item, key: &str, new: Value, what: &str) -> Result<(), Vali
     Ok(())
 }
 
-/// Edit the zone-strength, dynamic-multiplier and lock-up values of `values` (SI, as fitted)
+/// Edit the zone-strength, dynamic-multiplier and lock-up (strain, stiffness) values of `values` (SI, as fitted)
 /// into deck `src`, and put `header` lines (without the `# `) as a comment at its top. The
 /// values go into every limiter that declares the zone (a `same_as` limiter follows its model).
 pub fn calibrated_deck(
@@ -102,11 +102,15 @@ pub fn calibrated_deck(
                     return Err(edit_err(format!("no zone named {name} in the deck text")));
                 }
             }
-            Target::DynamicA(_) | Target::DynamicB(_) | Target::LockupStrain(_) => {
+            Target::DynamicA(_)
+            | Target::DynamicB(_)
+            | Target::LockupStrain(_)
+            | Target::LockupStiffness(_) => {
                 let mat = q
                     .name
                     .rsplit_once(match q.target {
                         Target::LockupStrain(_) => ".lockup_strain",
+                        Target::LockupStiffness(_) => ".lockup_stiffness",
                         Target::DynamicA(_) => ".dynamic.a",
                         _ => ".dynamic.b",
                     })
@@ -117,6 +121,12 @@ pub fn calibrated_deck(
                     .and_then(|t| t.get_mut(&mat))
                     .ok_or_else(|| edit_err(format!("no [materials.{mat}] in the deck text")))?;
                 match q.target {
+                    Target::LockupStiffness(_) => set_in(
+                        m,
+                        "lockup_stiffness",
+                        Value::from(significant(*v, 6).parse::<f64>().unwrap_or(*v)),
+                        &format!("materials.{mat}"),
+                    )?,
                     Target::LockupStrain(_) => set_in(
                         m,
                         "lockup_strain",

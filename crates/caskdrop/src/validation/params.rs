@@ -18,6 +18,9 @@ pub enum Target {
     DynamicB(usize),
     /// lock-up strain eps_L of the analytic pressure law of material `index`
     LockupStrain(usize),
+    /// lock-up stiffness k of the analytic pressure law of material `index`
+    /// (p = p_c [1 + k ((eps - eps_L) / (1 - eps_L))^2] past lock-up)
+    LockupStiffness(usize),
 }
 
 /// A parameter: its name as given, what it is, and its bounds (SI).
@@ -39,7 +42,9 @@ impl Param {
         match self.target {
             Target::ZoneStrength(_) => ("psi", PSI),
             Target::DynamicB(_) => ("s/m", 1.0),
-            Target::DynamicA(_) | Target::LockupStrain(_) => ("-", 1.0),
+            Target::DynamicA(_) | Target::LockupStrain(_) | Target::LockupStiffness(_) => {
+                ("-", 1.0)
+            }
         }
     }
 
@@ -70,6 +75,12 @@ impl Param {
                 PressureLaw::Analytic { lockup_strain, .. } => lockup_strain,
                 _ => f64::NAN,
             },
+            Target::LockupStiffness(m) => match p.materials[*m].law {
+                PressureLaw::Analytic {
+                    lockup_stiffness, ..
+                } => lockup_stiffness,
+                _ => f64::NAN,
+            },
         }
     }
 
@@ -98,9 +109,25 @@ impl Param {
                     *lockup_strain = v;
                 }
             }
+            Target::LockupStiffness(m) => {
+                if let PressureLaw::Analytic {
+                    lockup_stiffness, ..
+                } = &mut p.materials[*m].law
+                {
+                    *lockup_stiffness = v;
+                }
+            }
         }
     }
 }
+
+/// The material parameter keys.
+const KEYS: [&str; 4] = [
+    "dynamic.a",
+    "dynamic.b",
+    "lockup_strain",
+    "lockup_stiffness",
+];
 
 /// Every parameter name `p` offers (for messages).
 pub fn known_names(p: &Package) -> Vec<String> {
@@ -112,12 +139,12 @@ pub fn known_names(p: &Package) -> Vec<String> {
         .map(|z| format!("zone.{}", z.name))
         .collect();
     for m in &p.materials {
-        for k in ["dynamic.a", "dynamic.b", "lockup_strain"] {
+        for k in KEYS {
             v.push(format!("{}.{k}", m.name));
         }
     }
     if p.materials.len() == 1 {
-        v.extend(["dynamic.a", "dynamic.b", "lockup_strain"].map(String::from));
+        v.extend(KEYS.map(String::from));
     }
     v
 }
@@ -129,7 +156,9 @@ pub fn known_names(p: &Package) -> Vec<String> {
 /// * `MATERIAL.dynamic.a`, `MATERIAL.dynamic.b` (or `dynamic.a`, `dynamic.b` with one material):
 ///   z = a + b v (paper section 6), bounds a in [0.2, 5], b in [1e-5, 1] s/m;
 /// * `MATERIAL.lockup_strain` (or `lockup_strain`): eps_L of the pressure law (section 3), bounds
-///   [eps_e + 0.05, 0.98].
+///   [eps_e + 0.05, 0.98];
+/// * `MATERIAL.lockup_stiffness` (or `lockup_stiffness`): k of the lock-up rise
+///   p = p_c [1 + k ((eps - eps_L) / (1 - eps_L))^2], bounds [0.5, 500].
 pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
     let unknown = || ValidationError::UnknownParameter {
         name: name.to_string(),
@@ -160,7 +189,7 @@ pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
     if name.starts_with("zone.") {
         return Err(unknown());
     }
-    let (mat, key) = match ["dynamic.a", "dynamic.b", "lockup_strain"]
+    let (mat, key) = match KEYS
         .iter()
         .find(|k| name == **k || name.ends_with(&format!(".{k}")))
     {
@@ -211,6 +240,17 @@ pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
                 upper: if a { 5.0 } else { 1.0 },
             }
         }
+        "lockup_stiffness" => match p.materials[mat].law {
+            PressureLaw::Analytic { .. } => Param {
+                name: format!("{mname}.lockup_stiffness"),
+                target: Target::LockupStiffness(mat),
+                lower: 0.5,
+                upper: 500.0,
+            },
+            PressureLaw::Table { .. } => {
+                return Err(bad("its pressure law is a coupon table, not analytic"))
+            }
+        },
         _ => match p.materials[mat].law {
             PressureLaw::Analytic { elastic_strain, .. } => Param {
                 name: format!("{mname}.lockup_strain"),
