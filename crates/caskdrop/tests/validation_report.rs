@@ -121,3 +121,26 @@ fn similitude_differences_are_gravity_sized() {
         assert!(d != 0.0, "gravity must show: {} {:?}", r.id, r.quantity);
     }
 }
+
+#[test]
+fn bottoming_is_shown_not_hidden() {
+    // An end core of 100 psi (1/20 of the deck's) cannot stop the package in its 17.659 in of
+    // honeycomb: the end drop bottoms out and every row of case A says so.
+    let text = HISTAR100_TOML.replacen(
+        "crush_strength = \"2000 psi\"",
+        "crush_strength = \"100 psi\"",
+        1,
+    );
+    let weak = parse_deck(&text, "weak", None).unwrap();
+    let rep = validate(&weak, &TestsFile::builtin().unwrap(), Model::Paper).unwrap();
+    let a = rep.cases[0].caskdrop.as_ref().unwrap();
+    let b = a.bottoming_in.expect("the end drop bottoms out");
+    assert!((b - 17.659).abs() < 0.01, "bottoming at {b} in");
+    let t = rep.table();
+    for r in &t.rows[0..3] {
+        assert!(r[8].starts_with("BOTTOMS OUT"), "{r:?}");
+    }
+    assert!(t.rows[3..]
+        .iter()
+        .all(|r| !r[8].starts_with("BOTTOMS OUT at 17.66")));
+}
