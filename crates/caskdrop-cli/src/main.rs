@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 
 mod accel;
 mod compare;
+mod validate;
 
 #[derive(Parser)]
 #[command(
@@ -59,6 +60,12 @@ enum Command {
     /// Compare a drop-test accelerogram with the prediction for the same case: metrics side by
     /// side with errors, Sprague-Geers curve errors, SVG overlay
     Compare(compare::CompareArgs),
+    /// Run the drop tests of Table 1 on the test article and compare with the measurements and
+    /// the paper's predictions (paper section 6)
+    Validate(validate::ValidateArgs),
+    /// Fit deck parameters (zone crush strengths, dynamic multiplier, lock-up strain) to measured
+    /// drop tests by least squares and write the calibrated deck
+    Calibrate(validate::CalibrateArgs),
     /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
     /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
     Check {
@@ -163,6 +170,8 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Accel(a) => accel::run(&a)?,
         Command::Compare(a) => compare::run(&a, u)?,
+        Command::Validate(a) => validate::run_validate(&a)?,
+        Command::Calibrate(a) => validate::run_calibrate(&a)?,
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {
