@@ -14,6 +14,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 
 mod accel;
+mod design;
 
 #[derive(Parser)]
 #[command(
@@ -55,6 +56,11 @@ enum Which {
 enum Command {
     /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
     Accel(accel::AccelArgs),
+    /// Design envelope: drops over 0..90 deg for every tolerance case (crush strength, weight,
+    /// temperature), governing cases, verdict, attachment demand, optional Monte Carlo
+    Design(design::DesignArgs),
+    /// Self-contained HTML report of the design study (inline SVG plots, tables as CSV/JSON)
+    Report(design::ReportArgs),
     /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
     /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
     Check {
@@ -154,6 +160,11 @@ fn run(cli: Cli) -> Result<()> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
         Command::Accel(a) => accel::run(&a)?,
+        Command::Design(a) => design::run_design(&a, u)?,
+        Command::Report(a) => {
+            let cmd: Vec<String> = std::env::args().collect();
+            design::run_report(&a, u, &cmd.join(" "))?
+        }
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {

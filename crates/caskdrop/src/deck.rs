@@ -50,6 +50,9 @@ struct RawDeck {
     overpack: Spanned<RawSolid>,
     materials: BTreeMap<String, Spanned<RawMaterial>>,
     limiters: RawLimiters,
+    /// read by [`parse_design`]
+    #[serde(default, rename = "design")]
+    _design: Option<toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -989,4 +992,238 @@ fn region_has_honeycomb(g: &Region, envelope: &SolidOfRevolution, core: &RigidCo
             envelope.contains(s, r) && !core.contains(s, r)
         })
     })
+}
+
+// ---------------------------------------------------------------- the optional [design] table
+
+/// The `[design]` table alone (the rest of the deck is read by [`parse_deck`]).
+#[derive(Debug, Deserialize)]
+struct RawDesignDeck {
+    design: Option<Spanned<RawDesign>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDesign {
+    crush_factors: Option<Spanned<Vec<F>>>,
+    weight_factors: Option<Spanned<Vec<F>>>,
+    temperatures: Option<Vec<S>>,
+    ambient: Option<S>,
+    zones: Option<S>,
+    #[serde(default)]
+    zone_factors: BTreeMap<String, Spanned<Vec<F>>>,
+    monte_carlo: Option<Spanned<RawMonteCarlo>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMonteCarlo {
+    crush: Option<Spanned<RawDist>>,
+    weight: Option<Spanned<RawDist>>,
+    theta: Option<Spanned<RawDist>>,
+}
+
+/// A distribution as written: plain numbers for factors, strings with units for angles.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDist {
+    dist: S,
+    value: Option<toml::Value>,
+    mean: Option<toml::Value>,
+    sd: Option<toml::Value>,
+    min: Option<toml::Value>,
+    max: Option<toml::Value>,
+}
+
+/// The design study declared in a deck's optional `[design]` table (defaults where absent, see
+/// [`crate::design::DesignSpec`]). Errors name the line and column like [`parse_deck`]'s.
+pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, DeckError> {
+    use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
+    let ctx = Ctx {
+        file: file.to_string(),
+        src,
+        dir: None,
+    };
+    let raw: RawDesignDeck = toml::from_str(src).map_err(|e| {
+        let off = e.span().map_or(0, |s| s.start);
+        ctx.err(off, "design", None, e.message().to_string())
+    })?;
+    let mut spec = DesignSpec::default();
+    let Some(d) = raw.design else {
+        return Ok(spec);
+    };
+    let d = d.into_inner();
+    let factors = |v: &Spanned<Vec<F>>, field: &str| -> Result<Vec<f64>, DeckError> {
+        if v.get_ref().is_empty() {
+            return Err(ctx.err(
+                v.span().start,
+                field,
+                None,
+                "the list is empty; expected factors such as [0.9, 1.0, 1.1]",
+            ));
+        }
+        v.get_ref()
+            .iter()
+            .map(|x| {
+                ctx.num(
+                    x,
+                    0.0,
+                    100.0,
+                    false,
+                    field,
+                    "a positive factor on the nominal value (1 = nominal)",
+                )
+            })
+            .collect()
+    };
+    if let Some(v) = &d.crush_factors {
+        spec.crush_factors = factors(v, "design.crush_factors")?;
+    }
+    if let Some(v) = &d.weight_factors {
+        spec.weight_factors = factors(v, "design.weight_factors")?;
+    }
+    if let Some(ts) = &d.temperatures {
+        spec.temperatures = ts
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                ctx.q(
+                    t,
+                    Quantity::Temperature,
+                    &format!("design.temperatures[{i}]"),
+                )
+            })
+            .collect::<Result<_, _>>()?;
+    }
+    if let Some(a) = &d.ambient {
+        spec.ambient = ctx.q(a, Quantity::Temperature, "design.ambient")?;
+    }
+    if let Some(z) = &d.zones {
+        spec.coupling = match z.get_ref().as_str() {
+            "together" => ZoneCoupling::Together,
+            "independent" => ZoneCoupling::Independent,
+            other => {
+                return Err(ctx.err(z.span().start, "design.zones", Some(format!("\"{other}\"")), "expected \"together\" (zones soft or stiff together) or \"independent\" (every combination)"))
+            }
+        };
+    }
+    for (name, v) in &d.zone_factors {
+        spec.zone_factors.push(ZoneFactors {
+            zone: name.clone(),
+            factors: factors(v, &format!("design.zone_factors.{name}"))?,
+        });
+    }
+    if let Some(mc) = &d.monte_carlo {
+        let m = mc.get_ref();
+        if let Some(x) = &m.crush {
+            spec.monte_carlo.crush = dist(&ctx, x, "design.monte_carlo.crush", None)?;
+        }
+        if let Some(x) = &m.weight {
+            spec.monte_carlo.weight = dist(&ctx, x, "design.monte_carlo.weight", None)?;
+        }
+        if let Some(x) = &m.theta {
+            spec.monte_carlo.theta_deg =
+                dist(&ctx, x, "design.monte_carlo.theta", Some(Quantity::Angle))?;
+        }
+    }
+    spec.validate()
+        .map_err(|e| ctx.err(0, "design", None, e.to_string()))?;
+    Ok(spec)
+}
+
+/// A distribution: { dist = "normal", mean, sd, min, max }, { dist = "uniform", min, max } or
+/// { dist = "fixed", value }; numbers, or for `q` quantities with units (angles in deg).
+fn dist(
+    ctx: &Ctx,
+    x: &Spanned<RawDist>,
+    field: &str,
+    q: Option<Quantity>,
+) -> Result<crate::design::Distribution, DeckError> {
+    use crate::design::Distribution;
+    let r = x.get_ref();
+    let at = x.span().start;
+    let val = |v: &Option<toml::Value>, n: &str| -> Result<Option<f64>, DeckError> {
+        let f = format!("{field}.{n}");
+        match (v, q) {
+            (None, _) => Ok(None),
+            (Some(toml::Value::Float(a)), None) => Ok(Some(*a)),
+            (Some(toml::Value::Integer(a)), None) => Ok(Some(*a as f64)),
+            (Some(toml::Value::String(s)), Some(q)) => {
+                let si = parse_quantity(s, q)
+                    .map_err(|e| ctx.err(at, &f, Some(format!("\"{s}\"")), e.to_string()))?;
+                Ok(Some(if q == Quantity::Angle {
+                    si.to_degrees()
+                } else {
+                    si
+                }))
+            }
+            (Some(other), _) => Err(ctx.err(
+                at,
+                &f,
+                Some(other.to_string()),
+                match q {
+                    Some(q) => format!("expected {}", q.expected()),
+                    None => "expected a plain number (a factor, 1 = nominal)".to_string(),
+                },
+            )),
+        }
+    };
+    let need = |v: Option<f64>, n: &str| {
+        v.ok_or_else(|| {
+            ctx.err(
+                at,
+                &format!("{field}.{n}"),
+                None,
+                format!("missing; the {} distribution needs {n}", r.dist.get_ref()),
+            )
+        })
+    };
+    let d = match r.dist.get_ref().as_str() {
+        "fixed" => Distribution::Fixed {
+            value: need(val(&r.value, "value")?, "value")?,
+        },
+        "normal" => {
+            let mean = need(val(&r.mean, "mean")?, "mean")?;
+            let sd = need(val(&r.sd, "sd")?, "sd")?;
+            Distribution::Normal {
+                mean,
+                sd,
+                min: val(&r.min, "min")?.unwrap_or(mean - 4.0 * sd),
+                max: val(&r.max, "max")?.unwrap_or(mean + 4.0 * sd),
+            }
+        }
+        "uniform" => Distribution::Uniform {
+            min: need(val(&r.min, "min")?, "min")?,
+            max: need(val(&r.max, "max")?, "max")?,
+        },
+        other => {
+            return Err(ctx.err(
+                r.dist.span().start,
+                &format!("{field}.dist"),
+                Some(format!("\"{other}\"")),
+                "expected \"normal\", \"uniform\" or \"fixed\"",
+            ))
+        }
+    };
+    d.validate(field)
+        .map_err(|e| ctx.err(at, field, None, e.to_string()))?;
+    Ok(d)
+}
+
+/// Read a deck file's `[design]` table.
+pub fn load_design(path: &Path) -> Result<crate::design::DesignSpec, DeckError> {
+    let src = std::fs::read_to_string(path).map_err(|e| DeckError {
+        file: path.display().to_string(),
+        line: 0,
+        column: 0,
+        field: "deck".into(),
+        value: None,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse_design(&src, &path.display().to_string())
+}
+
+/// The built-in example's `[design]` table.
+pub fn builtin_design() -> Result<crate::design::DesignSpec, DeckError> {
+    parse_design(HISTAR100_TOML, HISTAR100_NAME)
 }

@@ -25,6 +25,7 @@
 
 pub mod crush;
 pub mod deck;
+pub mod design;
 pub mod dynamics;
 pub mod geometry;
 pub mod material;

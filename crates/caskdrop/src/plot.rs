@@ -45,7 +45,7 @@ pub enum PlotError {
     },
 }
 
-/// One named curve (x, y); non-finite points are skipped.
+/// One named curve (x, y); a non-finite point breaks the line into separate runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     /// legend entry
@@ -95,6 +95,8 @@ pub struct LinePlot {
     pub series: Vec<Series>,
     /// horizontal limit lines
     pub limits: Vec<LimitLine>,
+    /// vertical marker lines x = value (e.g. the CG-over-corner angle)
+    pub markers: Vec<LimitLine>,
     /// size in pixels (width, height)
     pub size: (u32, u32),
 }
@@ -126,6 +128,7 @@ impl LinePlot {
             y_label: y_label.into(),
             series: Vec::new(),
             limits: Vec::new(),
+            markers: Vec::new(),
             size: (800, 480),
         }
     }
@@ -139,6 +142,15 @@ impl LinePlot {
     /// Add a horizontal limit line.
     pub fn with_limit(mut self, label: impl Into<String>, value: f64) -> Self {
         self.limits.push(LimitLine {
+            label: label.into(),
+            value,
+        });
+        self
+    }
+
+    /// Add a vertical marker line x = `value` with a legend label.
+    pub fn with_marker(mut self, label: impl Into<String>, value: f64) -> Self {
+        self.markers.push(LimitLine {
             label: label.into(),
             value,
         });
@@ -159,7 +171,11 @@ impl LinePlot {
                 .flat_map(|s| s.points.iter())
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
         };
-        let x = padded_range(pts().map(|p| p.0))?;
+        let x = padded_range(
+            pts()
+                .map(|p| p.0)
+                .chain(self.markers.iter().map(|l| l.value)),
+        )?;
         let y = padded_range(
             pts()
                 .map(|p| p.1)
@@ -196,7 +212,7 @@ impl LinePlot {
             .margin(12)
             .x_label_area_size(45)
             .y_label_area_size(65)
-            .build_cartesian_2d(xr.clone(), yr)
+            .build_cartesian_2d(xr.clone(), yr.clone())
             .map_err(|x| e(&x))?;
         chart
             .configure_mesh()
@@ -207,22 +223,31 @@ impl LinePlot {
             .map_err(|x| e(&x))?;
         for (k, s) in self.series.iter().enumerate() {
             let color = PALETTE[k % PALETTE.len()];
-            let pts: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .copied()
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .collect();
             let style = color.stroke_width(2);
-            let anno = if s.dashed {
-                chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
-            } else {
-                chart.draw_series(LineSeries::new(pts, style))
+            // a non-finite point breaks the line: each finite run is drawn as its own polyline
+            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for &p in &s.points {
+                if p.0.is_finite() && p.1.is_finite() {
+                    if let Some(r) = runs.last_mut() {
+                        r.push(p);
+                    }
+                } else if runs.last().is_some_and(|r| !r.is_empty()) {
+                    runs.push(Vec::new());
+                }
             }
-            .map_err(|x| e(&x))?;
-            anno.label(s.name.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+            for (j, pts) in runs.into_iter().filter(|r| !r.is_empty()).enumerate() {
+                let anno = if s.dashed {
+                    chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
+                } else {
+                    chart.draw_series(LineSeries::new(pts, style))
+                }
+                .map_err(|x| e(&x))?;
+                if j == 0 {
+                    anno.label(s.name.as_str()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
+            }
         }
         for l in &self.limits {
             let style = RED.stroke_width(1);
@@ -231,6 +256,19 @@ impl LinePlot {
                     vec![(xr.start, l.value), (xr.end, l.value)],
                     6,
                     4,
+                    style,
+                ))
+                .map_err(|x| e(&x))?
+                .label(l.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
+        for l in &self.markers {
+            let style = BLACK.mix(0.6).stroke_width(1);
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(l.value, yr.start), (l.value, yr.end)],
+                    3,
+                    3,
                     style,
                 ))
                 .map_err(|x| e(&x))?

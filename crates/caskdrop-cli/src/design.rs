@@ -1,0 +1,255 @@
+//! `caskdrop design` (the design envelope, governing cases, attachment demand, Monte Carlo) and
+//! `caskdrop report` (the self-contained HTML report): argument parsing, progress bars and
+//! output files only; the work is in `caskdrop::design` and `caskdrop::report`.
+
+use anyhow::{bail, Context, Result};
+use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, HISTAR100_NAME};
+use caskdrop::design::tables::{
+    attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
+};
+use caskdrop::design::{check_step, governing_attachment, DesignSpec, Envelope, McResult, Study};
+use caskdrop::dynamics::Model;
+use caskdrop::package::Package;
+use caskdrop::pipeline::DropOptions;
+use caskdrop::report::html::{report_html, ReportInput};
+use caskdrop::report::Table;
+use caskdrop::units::UnitSystem;
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Slapdown model.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ModelChoice {
+    /// the paper's three-step model (section 6)
+    Paper,
+    /// the planar 3-DOF rigid body
+    Planar,
+}
+
+/// Arguments of `caskdrop design`.
+#[derive(Args)]
+pub struct DesignArgs {
+    /// input deck (TOML); the built-in example when omitted
+    pub deck: Option<PathBuf>,
+    /// sweep step of the drop angle, deg (must divide 90)
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub theta_step: f64,
+    /// write every table (CSV and JSON) and envelope.json here
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// also run a Monte Carlo study of this many drops (distributions from the deck's
+    /// [design.monte_carlo] table)
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// seed of the Monte Carlo study (same seed, same result, on any number of threads)
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// slapdown model
+    #[arg(long, value_enum, default_value = "paper")]
+    pub model: ModelChoice,
+}
+
+/// Arguments of `caskdrop report`.
+#[derive(Args)]
+pub struct ReportArgs {
+    /// input deck (TOML); the built-in example when omitted
+    pub deck: Option<PathBuf>,
+    /// output folder: report.html, every table as CSV and JSON, every plot as SVG
+    #[arg(long)]
+    pub out: PathBuf,
+    /// sweep step of the drop angle, deg (must divide 90)
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub theta_step: f64,
+    /// include a Monte Carlo study of this many drops
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// seed of the Monte Carlo study
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// slapdown model
+    #[arg(long, value_enum, default_value = "paper")]
+    pub model: ModelChoice,
+}
+
+fn load(deck: &Option<PathBuf>) -> Result<(Package, DesignSpec, String)> {
+    Ok(match deck {
+        Some(path) => (
+            load_deck(path)?,
+            load_design(path)?,
+            path.display().to_string(),
+        ),
+        None => (
+            builtin_example()?,
+            builtin_design()?,
+            HISTAR100_NAME.to_string(),
+        ),
+    })
+}
+
+/// Create the folder and prove it is writable, before any work.
+fn prepare_out(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    let probe = dir.join(".caskdrop-write-test");
+    std::fs::write(&probe, b"")
+        .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
+    std::fs::remove_file(&probe).ok();
+    Ok(())
+}
+
+fn bar(total: usize, what: &str) -> ProgressBar {
+    let pb = if std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    pb.set_style(
+        ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    pb.set_message(what.to_string());
+    pb
+}
+
+fn options(model: ModelChoice) -> DropOptions {
+    DropOptions {
+        model: match model {
+            ModelChoice::Paper => Model::Paper,
+            ModelChoice::Planar => Model::Planar,
+        },
+        ..DropOptions::default()
+    }
+}
+
+/// Validate, build the study (areas once), run the envelope and, if asked, the Monte Carlo.
+fn compute(
+    p: &Package,
+    spec: &DesignSpec,
+    step: f64,
+    samples: Option<usize>,
+    seed: u64,
+    model: ModelChoice,
+) -> Result<(Study, Envelope, Option<McResult>)> {
+    check_step(step)?;
+    caskdrop::design::study::check_study(p, spec, step)?;
+    if samples == Some(0) {
+        bail!("--samples 0: expected at least 1 sample");
+    }
+    let spin = bar(1, "F-d areas");
+    let study = Study::new(p, spec, step, options(model))?;
+    spin.finish_and_clear();
+    let pb = bar(study.planned_drops(), "envelope");
+    let env = study.envelope(&|n| pb.inc(n as u64));
+    pb.finish_and_clear();
+    let mc = match samples {
+        Some(n) => {
+            let pb = bar(n, "Monte Carlo");
+            let r = study.monte_carlo(n, seed, &|k| pb.inc(k as u64))?;
+            pb.finish_and_clear();
+            Some(r)
+        }
+        None => None,
+    };
+    Ok((study, env, mc))
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Write a table as NAME.csv and NAME.json.
+fn write_table(dir: &Path, name: &str, t: &Table) -> Result<()> {
+    write(&dir.join(format!("{name}.csv")), &t.to_csv())?;
+    write(
+        &dir.join(format!("{name}.json")),
+        &serde_json::to_string_pretty(t)?,
+    )
+}
+
+/// `caskdrop design`.
+pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<()> {
+    let (p, spec, _) = load(&a.deck)?;
+    check_step(a.theta_step)?;
+    if let Some(dir) = &a.out {
+        prepare_out(dir)?;
+    }
+    let (study, env, mc) = compute(&p, &spec, a.theta_step, a.samples, a.seed, a.model)?;
+    let gov = governing_table(&study, &env, u);
+    let tol = tolerance_table(&study, &env, u);
+    println!("{}", gov.to_text());
+    println!("{}", tol.to_text());
+    let att = governing_attachment(&study, &env)?;
+    let att_t = attachment_table(&study, &att, u);
+    println!("{}", att_t.to_text());
+    let mc_t = mc.as_ref().map(|r| monte_carlo_tables(&study, r, u));
+    for t in mc_t.iter().flatten() {
+        println!("{}", t.to_text());
+    }
+    println!(
+        "VERDICT: {} ({} drops)",
+        if env.verdict.pass { "PASS" } else { "FAIL" },
+        env.points.len()
+    );
+    if let Some(dir) = &a.out {
+        write_table(dir, "points", &points_table(&study, &env, u))?;
+        write_table(dir, "governing", &gov)?;
+        write_table(dir, "tolerance", &tol)?;
+        write_table(dir, "attachment", &att_t)?;
+        if let (Some(ts), Some(r)) = (&mc_t, &mc) {
+            write_table(dir, "monte_carlo", &ts[0])?;
+            write_table(dir, "exceedance", &ts[1])?;
+            write(
+                &dir.join("monte_carlo_samples.json"),
+                &serde_json::to_string(&r.samples)?,
+            )?;
+        }
+        write(&dir.join("envelope.json"), &serde_json::to_string(&env)?)?;
+        println!(
+            "wrote {}: points, governing, tolerance, attachment{} (.csv, .json), envelope.json (SI)",
+            dir.display(),
+            if mc.is_some() { ", monte_carlo, exceedance" } else { "" }
+        );
+    }
+    Ok(())
+}
+
+/// `caskdrop report`.
+pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<()> {
+    let (p, spec, source) = load(&a.deck)?;
+    check_step(a.theta_step)?;
+    prepare_out(&a.out)?;
+    let (study, env, mc) = compute(&p, &spec, a.theta_step, a.samples, a.seed, a.model)?;
+    let att = governing_attachment(&study, &env)?;
+    let input = ReportInput {
+        study: &study,
+        envelope: &env,
+        attachment: &att,
+        monte_carlo: mc.as_ref(),
+        validation: None,
+        source: &source,
+        command,
+        version: env!("CARGO_PKG_VERSION"),
+        units: u,
+    };
+    let report = report_html(&input)?;
+    write(&a.out.join("report.html"), &report.html)?;
+    for (name, t) in &report.tables {
+        write_table(&a.out, name, t)?;
+    }
+    for (name, svg) in &report.plots {
+        write(&a.out.join(format!("{name}.svg")), svg)?;
+    }
+    write(&a.out.join("envelope.json"), &serde_json::to_string(&env)?)?;
+    println!(
+        "VERDICT: {} ({} drops); wrote {}: report.html, {} tables (.csv, .json), {} plots (.svg)",
+        if env.verdict.pass { "PASS" } else { "FAIL" },
+        env.points.len(),
+        a.out.display(),
+        report.tables.len(),
+        report.plots.len()
+    );
+    Ok(())
+}

@@ -1,0 +1,95 @@
+//! Design study (paper section 2, step 6: "evaluate the effects of tolerances on crush
+//! properties and on package weight, and confirm the adequacy of the full-scale impact limiter
+//! design"): the envelope of drops over the angle and the tolerance cases, the governing case per
+//! criterion and the verdict against the deck's acceptance (objectives i and iii), the
+//! attachment demand (objective ii) and a Monte Carlo study.
+//!
+//! ```no_run
+//! use caskdrop::design::{DesignSpec, Study};
+//! let p = caskdrop::deck::builtin_example().unwrap();
+//! let study = Study::new(&p, &DesignSpec::default(), 1.0, Default::default()).unwrap();
+//! let env = study.envelope(&|_| {});
+//! println!("pass: {}", env.verdict.pass);
+//! ```
+
+pub mod attachment;
+pub mod cases;
+pub mod monte_carlo;
+pub mod rng;
+pub mod spec;
+pub mod study;
+pub mod tables;
+
+pub use attachment::{attachment_demand, AttachmentDemand};
+pub use cases::{apply_case, nominal_case, tolerance_cases, ToleranceCase};
+pub use monte_carlo::{McResult, McSample};
+pub use spec::{DesignSpec, Distribution, MonteCarloSpec, ZoneCoupling, ZoneFactors};
+pub use study::{check_step, Criterion, DesignPoint, Envelope, Governing, Study, SweepAngle};
+
+use crate::crush::CrushError;
+use crate::pipeline::DropError;
+
+/// Why a design study cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// the sweep step is unusable
+    #[error("--theta-step {step}: {reason}")]
+    Step {
+        /// the step, deg
+        step: f64,
+        /// what is wrong
+        reason: String,
+    },
+    /// a tolerance case makes a crush strength zero or negative
+    #[error("tolerance case {case}: the crush strength of zone {zone} would be {value} Pa; every factor (zone factor x temperature factor) must keep it positive")]
+    NonPositiveStrength {
+        /// the case
+        case: String,
+        /// the zone
+        zone: String,
+        /// the resulting strength, Pa
+        value: f64,
+    },
+    /// the study's declaration is inconsistent
+    #[error("{0}")]
+    Spec(String),
+    /// the static model failed
+    #[error(transparent)]
+    Crush(#[from] CrushError),
+    /// a drop failed
+    #[error(transparent)]
+    Drop(#[from] DropError),
+}
+
+/// The attachment demand at each governing case of an envelope (re-running those drops for
+/// their time histories): (label "criterion: case at theta", demands of both limiters).
+pub fn governing_attachment(
+    s: &Study,
+    e: &Envelope,
+) -> Result<Vec<(String, Vec<AttachmentDemand>)>, DesignError> {
+    let mut out: Vec<(String, Vec<AttachmentDemand>)> = Vec::new();
+    let mut seen: Vec<usize> = Vec::new();
+    for g in &e.governing {
+        if seen.contains(&g.point) {
+            continue;
+        }
+        seen.push(g.point);
+        let p = &e.points[g.point];
+        if p.error.is_some() {
+            continue;
+        }
+        let case = &s.cases[p.case];
+        let (r, _) = s.run(case, p.theta_deg)?;
+        let pkg = apply_case(&s.package, case)?;
+        out.push((
+            format!(
+                "{}: {} at {:.3} deg",
+                g.criterion.name(),
+                case.label,
+                p.theta_deg
+            ),
+            attachment_demand(&pkg, &r),
+        ));
+    }
+    Ok(out)
+}
