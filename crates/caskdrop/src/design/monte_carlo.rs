@@ -80,8 +80,10 @@ pub struct McSample {
     pub error: Option<String>,
 }
 
-/// Summary statistics of a sample: mean, standard deviation (n - 1), extremes and percentiles
-/// (linear interpolation between order statistics: x at rank h = (n - 1) q).
+/// Summary statistics of a sample: mean = x_m + sum (x_i - x_m) / n (x_m the median, so that
+/// identical values give their value exactly), sample standard deviation
+/// sqrt(sum (x_i - mean)^2 / (n - 1)), extremes and percentiles (linear interpolation between
+/// order statistics: x at rank h = (n - 1) q).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Stats {
     /// number of finite values
@@ -122,7 +124,9 @@ pub fn stats(v: &[f64]) -> Stats {
             max: f64::NAN,
         };
     }
-    let mean = x.iter().sum::<f64>() / n as f64;
+    // shifted by the median: exact for identical values, and less cancellation in the sd
+    let shift = x[n / 2];
+    let mean = shift + x.iter().map(|a| a - shift).sum::<f64>() / n as f64;
     let sd = if n > 1 {
         (x.iter().map(|a| (a - mean) * (a - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
     } else {

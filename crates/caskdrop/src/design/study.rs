@@ -120,11 +120,13 @@ pub struct CaseTables {
 }
 
 impl CaseTables {
-    /// The tables for a drop at `theta` (rad): the exact one when there is one, else the grid.
+    /// The tables for a drop at `theta` (rad): the exact one when there is one within 1e-9 rad
+    /// (angles computed from the geometry, such as the CG-over-corner angle, differ from their
+    /// decimal values by rounding), else the grid.
     pub fn for_angle(&self, theta: f64) -> &PackageTables {
         self.exact
             .iter()
-            .find(|(t, _)| (t - theta).abs() < 1e-12)
+            .find(|(t, _)| (t - theta).abs() < 1e-9)
             .map_or(&self.grid, |(_, t)| t)
     }
 }
@@ -409,6 +411,25 @@ pub struct Study {
     nominal: CaseTables,
 }
 
+/// The F-d tables of every strength set (one package per set: weight does not change the
+/// curves), built in parallel from the cached areas.
+fn strength_sets(
+    p: &Package,
+    areas: &AreaCache,
+    cases: &[ToleranceCase],
+) -> Result<Vec<CaseTables>, DesignError> {
+    let mut set_cases: Vec<&ToleranceCase> = Vec::new();
+    for c in cases {
+        if c.strength_set == set_cases.len() {
+            set_cases.push(c);
+        }
+    }
+    set_cases
+        .par_iter()
+        .map(|c| areas.tables(&apply_case(p, c)?))
+        .collect()
+}
+
 /// Everything that can be checked before any computation: the spec, the step, the cases.
 pub fn check_study(
     p: &Package,
@@ -457,17 +478,7 @@ impl Study {
             .map(|&th| Ok((th, PackageAreas::build(p, th, th, step, options.settings)?)))
             .collect::<Result<Vec<_>, DesignError>>()?;
         let areas = AreaCache { grid, exact };
-        // one package per strength set (weight does not change the curves)
-        let mut set_cases: Vec<&ToleranceCase> = Vec::new();
-        for c in &cases {
-            if c.strength_set == set_cases.len() {
-                set_cases.push(c);
-            }
-        }
-        let sets = set_cases
-            .par_iter()
-            .map(|c| areas.tables(&apply_case(p, c)?))
-            .collect::<Result<Vec<_>, DesignError>>()?;
+        let sets = strength_sets(p, &areas, &cases)?;
         let nominal = areas.tables(&apply_case(p, &nominal_case(p, spec))?)?;
         Ok(Study {
             package: p.clone(),
@@ -479,6 +490,24 @@ impl Study {
             areas,
             sets,
             nominal,
+        })
+    }
+
+    /// The same package and sweep with another declaration: the cached interpenetration areas
+    /// are reused, only the F-d curves of the new strength sets are built.
+    pub fn respec(&self, spec: &DesignSpec) -> Result<Study, DesignError> {
+        let cases = tolerance_cases(&self.package, spec)?;
+        let sets = strength_sets(&self.package, &self.areas, &cases)?;
+        let nominal = self.areas.tables(&apply_case(
+            &self.package,
+            &nominal_case(&self.package, spec),
+        )?)?;
+        Ok(Study {
+            spec: spec.clone(),
+            cases,
+            sets,
+            nominal,
+            ..self.clone()
         })
     }
 
