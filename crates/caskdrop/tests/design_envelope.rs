@@ -126,7 +126,6 @@ fn bad_steps_are_refused() {
 fn bad_tolerances_are_refused_before_any_work() {
     let p = builtin_example().unwrap();
     let o = DropOptions::default();
-    let t0 = std::time::Instant::now();
     let neg = DesignSpec {
         crush_factors: vec![0.9, -0.1],
         ..DesignSpec::default()

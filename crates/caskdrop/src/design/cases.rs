@@ -163,7 +163,7 @@ pub fn apply_case(p: &Package, case: &ToleranceCase) -> Result<Package, DesignEr
     q.mass *= case.weight_factor;
     q.inertia *= case.weight_factor;
     let limiters: f64 = q.limiters.iter().map(|l| l.mass).sum();
-    if !(q.mass > limiters) {
+    if q.mass.is_nan() || q.mass <= limiters {
         return Err(DesignError::Spec(format!(
             "{}: the package mass {} kg would not exceed the limiters' {} kg",
             case.label, q.mass, limiters

@@ -389,22 +389,11 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
     tables.push(("governing".into(), governing_table(s, e, u)));
     tables.push(("tolerance".into(), tolerance_table(s, e, u)));
     tables.push(("attachment".into(), attachment_table(s, r.attachment, u)));
-    for (label, curve) in &curves {
-        let stem = format!(
-            "fd_{}",
-            label
-                .split_whitespace()
-                .last()
-                .unwrap_or("x")
-                .replace('.', "_")
-        );
-        let _ = stem;
-        let deg = curve.theta.to_degrees();
+    for (_, curve) in &curves {
         tables.push((
-            format!("fd_{:.1}deg", deg).replace('.', "_"),
+            format!("fd_{:.1}deg", curve.theta.to_degrees()).replace('.', "_"),
             super::fd::fd_table(&nominal, End::Top, curve, u, 20),
         ));
-        let _ = label;
     }
     if let Some(mc) = r.monte_carlo {
         let ts = monte_carlo_tables(s, mc, u);

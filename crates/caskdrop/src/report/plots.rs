@@ -11,6 +11,9 @@ use crate::pipeline::single_impact_angle;
 use crate::plot::{LinePlot, PlotError, Series};
 use crate::units::{UnitSystem, G0};
 
+/// A zone's (name, legend label, outline points).
+type ZoneOutline = (String, String, Vec<(f64, f64)>);
+
 /// Closed outline of a solid of revolution in the package's (x, r) half-plane, both halves
 /// (r and -r), x = sign s for a limiter frame; a NaN point ends it (so outlines can share a
 /// series).
@@ -42,7 +45,8 @@ pub fn profile_svg(p: &Package, u: UnitSystem) -> Result<String, PlotError> {
     let lu = u.length_unit();
     let mut env = Vec::new();
     let mut core = Vec::new();
-    let mut zones: Vec<(String, String, Vec<(f64, f64)>)> = Vec::new();
+    // (zone name, legend label, outline points)
+    let mut zones: Vec<ZoneOutline> = Vec::new();
     for end in [End::Top, End::Bottom] {
         let sign = end.sign();
         let g = &p.limiter(end).geometry;

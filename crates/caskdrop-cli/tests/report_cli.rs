@@ -1,0 +1,152 @@
+//! `caskdrop report` and `caskdrop design` end to end: files, units, reproducibility, bad input
+//! refused, and the report rendered in headless Chromium by scripts/check-report.sh when a
+//! Chromium is installed (skipped, with a message, otherwise).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_caskdrop"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("caskdrop-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn chromium() -> bool {
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .any(|b| {
+            Command::new("sh")
+                .args(["-c", &format!("command -v {b}")])
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+}
+
+#[test]
+fn report_writes_a_self_contained_page_and_every_table() {
+    let out = tmp("report");
+    let o = bin()
+        .args(["report", "--theta-step", "5", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = read(&out.join("report.html"));
+    // five plots, each inline; no external resource (no src/href to a network or a file)
+    assert_eq!(html.matches("<figure class=\"plot\"").count(), 5);
+    assert!(html.matches("<svg").count() >= 5);
+    assert!(!html.contains("src=\"http") && !html.contains("<link") && !html.contains("<img"));
+    assert!(html.contains("Geometry inferred"));
+    assert!(html.contains("caskdrop validate"));
+    assert!(html.contains("VERDICT: FAIL"));
+    for t in [
+        "governing",
+        "tolerance",
+        "attachment",
+        "inputs",
+        "points",
+        "fd_90_0deg",
+    ] {
+        assert!(out.join(format!("{t}.csv")).exists(), "{t}.csv");
+        let j: serde_json::Value =
+            serde_json::from_str(&read(&out.join(format!("{t}.json")))).unwrap();
+        assert!(
+            j["rows"].as_array().is_some_and(|r| !r.is_empty()),
+            "{t}.json"
+        );
+    }
+    for p in [
+        "profile",
+        "fd_curves",
+        "peak_g_vs_theta",
+        "crush_vs_theta",
+        "histories",
+    ] {
+        assert!(
+            read(&out.join(format!("{p}.svg"))).starts_with("<svg"),
+            "{p}.svg"
+        );
+    }
+    // 18 cases x (19 angles by 5 deg + 3 special + the slapdown-critical one)
+    let points = read(&out.join("points.csv"));
+    let rows = points.lines().filter(|l| !l.starts_with('#')).count() - 1;
+    assert_eq!(rows, 18 * (19 + 3 + 1));
+    if chromium() {
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check-report.sh");
+        let c = Command::new("bash").arg(script).arg(&out).output().unwrap();
+        let text = String::from_utf8_lossy(&c.stdout);
+        assert!(
+            c.status.success(),
+            "{text}\n{}",
+            String::from_utf8_lossy(&c.stderr)
+        );
+        assert!(text.contains("ok plots=5"), "{text}");
+    } else {
+        eprintln!(
+            "chromium not installed: scripts/check-report.sh skipped (Debian: apt-get install chromium)"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn design_tables_follow_the_units_and_the_monte_carlo_is_reproducible() {
+    let (a, b) = (tmp("mc-a"), tmp("mc-b"));
+    for d in [&a, &b] {
+        let o = bin()
+            .args(["--units", "si", "design", "--theta-step", "30"])
+            .args(["--samples", "40", "--seed", "3", "--out"])
+            .arg(d)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(stdout.contains("VERDICT: FAIL"), "{stdout}");
+    }
+    let g = read(&a.join("governing.csv"));
+    assert!(g.contains("least margin [mm]"), "{g}");
+    assert!(read(&a.join("attachment.csv")).contains("[kN]"));
+    assert_eq!(
+        read(&a.join("monte_carlo_samples.json")),
+        read(&b.join("monte_carlo_samples.json"))
+    );
+    assert!(read(&a.join("exceedance.csv")).contains("peak g > 60.0 g"));
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn bad_input_is_refused() {
+    for (args, expect) in [
+        (vec!["design", "--theta-step", "0"], "--theta-step 0"),
+        (vec!["design", "--theta-step", "-2"], "positive"),
+        (vec!["design", "--theta-step", "7"], "whole number of steps"),
+        (vec!["design", "--samples", "0"], "--samples"),
+        (
+            vec!["design", "--out", "/proc/caskdrop-cannot-write"],
+            "cannot create the output folder",
+        ),
+        (
+            vec!["report", "--out", "/proc/caskdrop-cannot-write"],
+            "cannot create the output folder",
+        ),
+    ] {
+        let o = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        // refused before the sweep: nothing of the envelope was printed
+        assert!(
+            !String::from_utf8_lossy(&o.stdout).contains("VERDICT"),
+            "{args:?}"
+        );
+    }
+}
