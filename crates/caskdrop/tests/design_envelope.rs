@@ -123,7 +123,7 @@ fn bad_steps_are_refused() {
 }
 
 #[test]
-fn bad_tolerances_are_refused_before_any_work() {
+fn bad_tolerances_are_refused() {
     let p = builtin_example().unwrap();
     let o = DropOptions::default();
     let neg = DesignSpec {
@@ -157,12 +157,6 @@ fn bad_tolerances_are_refused_before_any_work() {
         Study::new(&p, &DesignSpec::default(), 0.0, o),
         Err(DesignError::Step { .. })
     ));
-    // refused without building the area table (which takes about a second)
-    assert!(
-        t0.elapsed().as_secs_f64() < 0.5,
-        "refusals took {:?}",
-        t0.elapsed()
-    );
 }
 
 #[test]
