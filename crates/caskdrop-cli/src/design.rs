@@ -138,7 +138,13 @@ fn compute(
     if samples == Some(0) {
         bail!("--samples 0: expected at least 1 sample");
     }
-    let spin = bar(1, "F-d areas");
+    let spin = if std::io::stderr().is_terminal() {
+        ProgressBar::new_spinner()
+    } else {
+        ProgressBar::hidden()
+    };
+    spin.set_message("interpenetration areas and F-d curves (once per geometry)");
+    spin.enable_steady_tick(std::time::Duration::from_millis(120));
     let study = Study::new(p, spec, step, options(model))?;
     spin.finish_and_clear();
     let pb = bar(study.planned_drops(), "envelope");

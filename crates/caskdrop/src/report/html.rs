@@ -455,9 +455,20 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
     h.push_str("<nav><a href=\"#package\">Package</a> <a href=\"#fd\">F-d curves</a> <a href=\"#envelope\">Envelope</a> <a href=\"#histories\">Time histories</a> <a href=\"#attachment\">Attachment</a> <a href=\"#montecarlo\">Monte Carlo</a> <a href=\"#validation\">Validation</a> <a href=\"#inputs\">Inputs</a></nav>");
 
     h.push_str("<section id=\"package\"><h2>1. The package and its limiters</h2>");
+    let rest: Vec<String> = p.limiters[0]
+        .geometry
+        .zones
+        .zones
+        .iter()
+        .filter(|z| z.rest)
+        .map(|z| format!("zone {} fills the honeycomb no box holds", z.name))
+        .collect();
     h.push_str(&figure(
         "profile",
-        "Section of the package: overpack, limiter envelopes, rigid backbone (paper section 2: the two internal shells) and honeycomb zone regions",
+        &format!(
+            "Section of the package: overpack, limiter envelopes, rigid backbone (paper section 2: the two internal shells) and honeycomb zone regions (dashed boxes, clipped to the envelope's bounding box){}",
+            if rest.is_empty() { String::new() } else { format!("; {}", rest.join("; ")) }
+        ),
         plot("profile"),
     ));
     h.push_str("</section>");
