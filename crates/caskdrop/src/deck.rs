@@ -1052,6 +1052,7 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
     let Some(d) = raw.design else {
         return Ok(spec);
     };
+    let table_at = d.span().start;
     let d = d.into_inner();
     let factors = |v: &Spanned<Vec<F>>, field: &str| -> Result<Vec<f64>, DeckError> {
         if v.get_ref().is_empty() {
@@ -1127,7 +1128,7 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
         }
     }
     spec.validate()
-        .map_err(|e| ctx.err(0, "design", None, e.to_string()))?;
+        .map_err(|e| ctx.err(table_at, "design", None, e.to_string()))?;
     Ok(spec)
 }
 

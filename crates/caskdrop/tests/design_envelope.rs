@@ -153,6 +153,29 @@ fn bad_tolerances_are_refused() {
         ..DesignSpec::default()
     };
     assert!(Study::new(&p, &mc, 1.0, o).is_err());
+    // a case whose factor would make a crush strength negative (the API does not re-check the
+    // spec here): a clear error naming the zone
+    let mut case = caskdrop::design::nominal_case(&p, &DesignSpec::default());
+    case.zone_factors[1] = -0.5;
+    match apply_case(&p, &case) {
+        Err(DesignError::NonPositiveStrength { zone, value, .. }) => {
+            assert_eq!(zone, "K");
+            assert!(value < 0.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    // with zones varying together, per-zone lists must match the common list's length
+    let mismatched = DesignSpec {
+        zone_factors: vec![caskdrop::design::ZoneFactors {
+            zone: "E".into(),
+            factors: vec![0.8, 1.2],
+        }],
+        ..DesignSpec::default()
+    };
+    assert!(matches!(
+        Study::new(&p, &mismatched, 1.0, o),
+        Err(DesignError::Spec(_))
+    ));
     assert!(matches!(
         Study::new(&p, &DesignSpec::default(), 0.0, o),
         Err(DesignError::Step { .. })

@@ -96,3 +96,34 @@ fn the_same_seed_gives_the_same_result_on_one_and_two_threads() {
         assert!(e.lo <= e.p && e.p <= e.hi);
     }
 }
+
+#[test]
+fn a_scaled_limiter_is_the_limiter_with_scaled_strengths() {
+    // F = c F0 exactly when every zone is scaled by c (the inequality test is unchanged), so a
+    // sample with crush factor 1.1 is the case "crush x1.10" (same angle, ambient, weight 1)
+    let s = study();
+    for theta in [0.0, 30.0, 90.0] {
+        let spec = DesignSpec {
+            crush_factors: vec![1.1],
+            weight_factors: vec![1.0],
+            temperatures: vec![s.spec.ambient],
+            monte_carlo: MonteCarloSpec {
+                crush: Distribution::Fixed { value: 1.1 },
+                weight: Distribution::Fixed { value: 1.0 },
+                theta_deg: Distribution::Fixed { value: theta },
+            },
+            ..s.spec.clone()
+        };
+        let st = s.respec(&spec).unwrap();
+        let smp = st.sample(1, 0);
+        let (r, _) = st.run(&st.cases[0], theta).unwrap();
+        let g = r.impacts.iter().map(|i| i.peak_g).fold(f64::MIN, f64::max);
+        // c (p A) against (c p) A: rounding only, amplified by the integrator's step control
+        // and event location; 1e-6 relative
+        assert!(
+            (smp.peak_g - g).abs() <= 1e-6 * g,
+            "theta {theta}: {} vs {g}",
+            smp.peak_g
+        );
+    }
+}

@@ -186,3 +186,71 @@ pub fn nominal_case(p: &Package, spec: &DesignSpec) -> ToleranceCase {
         ),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::spec::ZoneFactors;
+
+    #[test]
+    fn together_takes_the_kth_factor_and_independent_the_product() {
+        let zones: Vec<String> = ["E", "K", "S"].iter().map(|s| s.to_string()).collect();
+        let mut spec = DesignSpec {
+            zone_factors: vec![ZoneFactors {
+                zone: "K".into(),
+                factors: vec![0.8, 1.0, 1.2],
+            }],
+            ..DesignSpec::default()
+        };
+        let t = crush_sets(&spec, &zones);
+        assert_eq!(
+            t,
+            vec![
+                vec![0.9, 0.8, 0.9],
+                vec![1.0, 1.0, 1.0],
+                vec![1.1, 1.2, 1.1]
+            ]
+        );
+        spec.coupling = ZoneCoupling::Independent;
+        let i = crush_sets(&spec, &zones);
+        assert_eq!(i.len(), 27);
+        assert!(i.contains(&vec![0.9, 1.2, 1.1]));
+        // every combination once
+        let mut j = i.clone();
+        j.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        j.dedup();
+        assert_eq!(j.len(), 27);
+    }
+
+    #[test]
+    fn a_case_scales_strengths_by_zone_and_temperature_and_the_weight() {
+        let mut p = crate::deck::builtin_example().unwrap();
+        // a temperature table: factor 1.2 at 244.15 K (-29 C), 1.0 at 311.15 K (38 C)
+        p.materials[0].temperature_factor = vec![(244.15, 1.2), (311.15, 1.0)];
+        let case = ToleranceCase {
+            strength_set: 0,
+            zone_factors: vec![1.1, 1.0, 0.9],
+            crush_factor: None,
+            weight_factor: 1.05,
+            temperature: 244.15,
+            label: "x".into(),
+        };
+        let q = apply_case(&p, &case).unwrap();
+        for (l0, l1) in p.limiters.iter().zip(&q.limiters) {
+            for (k, (a, b)) in l0
+                .geometry
+                .zones
+                .zones
+                .iter()
+                .zip(&l1.geometry.zones.zones)
+                .enumerate()
+            {
+                let f = [1.1, 1.0, 0.9][k] * 1.2;
+                assert!((b.crush_strength - a.crush_strength * f).abs() < 1e-9 * a.crush_strength);
+            }
+            assert_eq!(l0.mass, l1.mass);
+        }
+        assert!((q.mass - 1.05 * p.mass).abs() < 1e-9 * p.mass);
+        assert!((q.inertia - 1.05 * p.inertia).abs() < 1e-9 * p.inertia);
+    }
+}
