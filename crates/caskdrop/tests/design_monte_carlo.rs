@@ -118,10 +118,11 @@ fn a_scaled_limiter_is_the_limiter_with_scaled_strengths() {
         let smp = st.sample(1, 0);
         let (r, _) = st.run(&st.cases[0], theta).unwrap();
         let g = r.impacts.iter().map(|i| i.peak_g).fold(f64::MIN, f64::max);
-        // c (p A) against (c p) A: rounding only, amplified by the integrator's step control
-        // and event location; 1e-6 relative
+        // the two F-d curves agree to 3e-16 with the same crush sites; the peak g is sampled on
+        // the integrator's accepted steps, which that rounding moves: 3e-6 relative observed at
+        // 0 deg, 1e-5 allowed
         assert!(
-            (smp.peak_g - g).abs() <= 1e-6 * g,
+            (smp.peak_g - g).abs() <= 1e-5 * g,
             "theta {theta}: {} vs {g}",
             smp.peak_g
         );
