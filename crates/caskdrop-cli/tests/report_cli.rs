@@ -89,6 +89,27 @@ fn report_writes_a_self_contained_page_and_every_table() {
             String::from_utf8_lossy(&c.stderr)
         );
         assert!(text.contains("ok plots=5"), "{text}");
+        // the check fails on a plot removed and on a script error
+        let broken = tmp("broken");
+        std::fs::create_dir_all(&broken).unwrap();
+        let (i, j) = (html.find("<svg").unwrap(), html.find("</svg>").unwrap() + 6);
+        for page in [
+            format!("{}<p>no plot</p>{}", &html[..i], &html[j..]),
+            html.replace("check();", "check(); undefinedFunction();"),
+        ] {
+            std::fs::write(broken.join("report.html"), page).unwrap();
+            let c = Command::new("bash")
+                .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check-report.sh"))
+                .arg(&broken)
+                .output()
+                .unwrap();
+            assert!(
+                !c.status.success(),
+                "{}",
+                String::from_utf8_lossy(&c.stdout)
+            );
+        }
+        let _ = std::fs::remove_dir_all(&broken);
     } else {
         eprintln!(
             "chromium not installed: scripts/check-report.sh skipped (Debian: apt-get install chromium)"
