@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 
 mod accel;
 mod compare;
+mod design;
 mod validate;
 
 #[derive(Parser)]
@@ -66,6 +67,11 @@ enum Command {
     /// Fit deck parameters (zone crush strengths, dynamic multiplier, lock-up strain) to measured
     /// drop tests by least squares and write the calibrated deck
     Calibrate(validate::CalibrateArgs),
+    /// Design envelope: drops over 0..90 deg for every tolerance case (crush strength, weight,
+    /// temperature), governing cases, verdict, attachment demand, optional Monte Carlo
+    Design(design::DesignArgs),
+    /// Self-contained HTML report of the design study (inline SVG plots, tables as CSV/JSON)
+    Report(design::ReportArgs),
     /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
     /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
     Check {
@@ -172,6 +178,11 @@ fn run(cli: Cli) -> Result<()> {
         Command::Compare(a) => compare::run(&a, u)?,
         Command::Validate(a) => validate::run_validate(&a)?,
         Command::Calibrate(a) => validate::run_calibrate(&a)?,
+        Command::Design(a) => design::run_design(&a, u)?,
+        Command::Report(a) => {
+            let cmd: Vec<String> = std::env::args().collect();
+            design::run_report(&a, u, &cmd.join(" "))?
+        }
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {
