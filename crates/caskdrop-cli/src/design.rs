@@ -232,7 +232,9 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<()> {
     // Table 1 of the paper against this deck (it needs the deck's geometry to fit the tests'
     // angles; otherwise the report says why it has no validation table)
     let validation = caskdrop::validation::tests_file::TestsFile::builtin()
-        .and_then(|tests| caskdrop::validation::report::validate_with(&p, &tests, &options(a.model)))
+        .and_then(|tests| {
+            caskdrop::validation::report::validate_with(&p, &tests, &options(a.model))
+        })
         .map(|r| vec![r.table()]);
     if let Err(e) = &validation {
         eprintln!("note: no validation table in the report: {e}");

@@ -628,6 +628,12 @@ proptest::proptest! {
         ][which];
         let case = DropCase { model, friction, ..DropCase::new(theta, height) };
         let r = simulate(&pkg, &lim, &lim, &case);
+        // the paper's three steps do not apply when the secondary end reaches the target during
+        // the primary crush: a clear error, at small angles only
+        if let Err(DynamicsError::PaperModelNotApplicable { theta_deg, .. }) = &r {
+            proptest::prop_assert!(model == Model::Paper && theta_deg.abs() < 15.0, "{:?}", r.err());
+            return Ok(());
+        }
         proptest::prop_assert!(r.is_ok(), "{:?}", r.err());
         if let Ok(r) = r {
             proptest::prop_assert!(r.energy.relative_residual < 1e-3, "{:?}", r.energy);

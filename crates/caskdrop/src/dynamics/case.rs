@@ -129,6 +129,14 @@ pub enum DynamicsError {
     /// Too many phase changes (chattering contact).
     #[error("more than {0} contact phase changes; the contact chatters")]
     TooManyPhases(usize),
+    /// The paper's three-step model cannot describe this drop.
+    #[error("the paper's three-step slapdown model does not apply at theta = {theta_deg:.2} deg: {reason}; use the planar model (--model planar)")]
+    PaperModelNotApplicable {
+        /// the drop angle, deg
+        theta_deg: f64,
+        /// why
+        reason: String,
+    },
 }
 
 pub(crate) fn check(

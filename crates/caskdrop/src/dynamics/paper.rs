@@ -367,6 +367,19 @@ pub fn paper_slapdown(
     let last;
     let t_end = case.t_max;
     let mut phases = 0;
+    // the model's step 1 has the primary limiter alone take the drop; if the secondary end is
+    // already on or below the target when the rotation would start, the two impacts overlap and
+    // the three steps do not describe the drop (small angles)
+    let d2_start = make(false, contacts, bottomed).kin(&y).d[1];
+    if d2_start >= 0.0 {
+        return Err(DynamicsError::PaperModelNotApplicable {
+            theta_deg: case.theta.to_degrees(),
+            reason: format!(
+                "the secondary limiter reaches the target during the primary crush (it is {:.3} m into it when the rotation step starts)",
+                d2_start
+            ),
+        });
+    }
     loop {
         phases += 1;
         if phases > MAX_PHASES {
