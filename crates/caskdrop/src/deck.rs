@@ -417,15 +417,20 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
 
 /// Read and parse a deck file.
 pub fn load_deck(path: &Path) -> Result<Package, DeckError> {
-    let src = std::fs::read_to_string(path).map_err(|e| DeckError {
+    let src = read_deck_file(path)?;
+    parse_deck(&src, &path.display().to_string(), path.parent())
+}
+
+/// The text of a deck file, or an error naming it.
+fn read_deck_file(path: &Path) -> Result<String, DeckError> {
+    std::fs::read_to_string(path).map_err(|e| DeckError {
         file: path.display().to_string(),
         line: 0,
         column: 0,
         field: "deck".into(),
         value: None,
         message: format!("cannot read the file: {e}"),
-    })?;
-    parse_deck(&src, &path.display().to_string(), path.parent())
+    })
 }
 
 /// The built-in HI-STAR 100-like example (geometry inferred).
@@ -1654,14 +1659,7 @@ fn dist(
 
 /// Read a deck file's `[design]` table.
 pub fn load_design(path: &Path) -> Result<crate::design::DesignSpec, DeckError> {
-    let src = std::fs::read_to_string(path).map_err(|e| DeckError {
-        file: path.display().to_string(),
-        line: 0,
-        column: 0,
-        field: "deck".into(),
-        value: None,
-        message: format!("cannot read the file: {e}"),
-    })?;
+    let src = read_deck_file(path)?;
     parse_design(&src, &path.display().to_string())
 }
 
