@@ -8,7 +8,8 @@ use caskdrop::package::Package;
 use caskdrop::pipeline::DropOptions;
 use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
 use caskdrop::validation::deck_edit::calibrated_deck;
-use caskdrop::validation::report::{similitude_with, validate_with};
+use caskdrop::validation::report::{similitude_at, validate_at};
+use caskdrop::validation::runner::AccelAt;
 use caskdrop::validation::tests_file::TestsFile;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -31,6 +32,24 @@ impl From<ModelArg> for Model {
     }
 }
 
+/// Where the compared deceleration is read.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum AccelAtArg {
+    /// the CG
+    Cg,
+    /// the end of the limiter crushing in the impact
+    ImpactEnd,
+}
+
+impl From<AccelAtArg> for AccelAt {
+    fn from(a: AccelAtArg) -> Self {
+        match a {
+            AccelAtArg::Cg => AccelAt::Cg,
+            AccelAtArg::ImpactEnd => AccelAt::ImpactEnd,
+        }
+    }
+}
+
 /// `caskdrop validate`.
 #[derive(Args)]
 pub struct ValidateArgs {
@@ -45,6 +64,14 @@ pub struct ValidateArgs {
     /// friction at the target (planar model): none, stick (no-slip pivot, as the paper) or mu=0.3
     #[arg(long, default_value = "none")]
     friction: String,
+    /// paper model: carry the primary impact's angular impulse into the rotation step (instead of
+    /// the paper's literal d(phi)/dt = 0 at the start of step 2)
+    #[arg(long)]
+    paper_spin: bool,
+    /// where the compared peak deceleration is read: cg (the CG) or impact-end (the end of the
+    /// limiter crushing in that impact; equal to the CG's without rotation)
+    #[arg(long, value_enum, default_value = "cg")]
+    accel_at: AccelAtArg,
     /// also run every test at full size and compare with the scaled-up test article
     #[arg(long)]
     similitude: bool,
@@ -62,7 +89,8 @@ pub struct CalibrateArgs {
     #[arg(long)]
     tests: Option<PathBuf>,
     /// parameters to fit, comma-separated: zone.E, zone.K, zone.S (zone crush strengths, both
-    /// limiters), dynamic.a, dynamic.b (or MATERIAL.dynamic.b), lockup_strain, lockup_stiffness
+    /// limiters), zone.E.lockup_strain (one zone's own lock-up strain), dynamic.a, dynamic.b (or
+    /// MATERIAL.dynamic.b), lockup_strain, lockup_stiffness
     #[arg(long, value_delimiter = ',', required = true)]
     fit: Vec<String>,
     /// cases fitted, comma-separated (default: all of Table 1, A,B,C,D1,D2)
@@ -81,6 +109,14 @@ pub struct CalibrateArgs {
     /// friction at the target (planar model): none, stick or mu=0.3
     #[arg(long, default_value = "none")]
     friction: String,
+    /// paper model: carry the primary impact's angular impulse into the rotation step (instead of
+    /// the paper's literal d(phi)/dt = 0 at the start of step 2)
+    #[arg(long)]
+    paper_spin: bool,
+    /// where the compared peak deceleration is read: cg (the CG) or impact-end (the end of the
+    /// limiter crushing in that impact; equal to the CG's without rotation)
+    #[arg(long, value_enum, default_value = "cg")]
+    accel_at: AccelAtArg,
     /// write the calibrated deck here (comments and layout kept)
     #[arg(long)]
     out: Option<PathBuf>,
@@ -124,13 +160,14 @@ pub fn run_validate(a: &ValidateArgs) -> Result<()> {
     let o = DropOptions {
         model: a.model.into(),
         friction: crate::parse_friction(&a.friction)?,
+        paper_carry_spin: a.paper_spin,
         ..DropOptions::default()
     };
-    let rep = validate_with(&p, &tests, &o)?;
+    let rep = validate_at(&p, &tests, &o, a.accel_at.into())?;
     let t = rep.table();
     println!("{}", t.to_text());
     let sim = if a.similitude {
-        let (rows, st) = similitude_with(&p, &tests, &o)?;
+        let (rows, st) = similitude_at(&p, &tests, &o, a.accel_at.into())?;
         println!("{}", st.to_text());
         Some((rows, st))
     } else {
@@ -173,6 +210,8 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         cases: a.cases.clone(),
         model: a.model.into(),
         friction: crate::parse_friction(&a.friction)?,
+        paper_carry_spin: a.paper_spin,
+        accel_at: a.accel_at.into(),
         ..CalibrationSpec::default()
     };
     let rep = calibrate(&p, &tests, &spec)?;
@@ -202,10 +241,18 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
             .enumerate()
             .map(|(i, s)| if i == 0 { "caskdrop".to_string() } else { s })
             .collect();
+        let extra = format!(
+            "{}{}",
+            if a.paper_spin { " --paper-spin" } else { "" },
+            match a.accel_at {
+                AccelAtArg::Cg => "",
+                AccelAtArg::ImpactEnd => " --accel-at impact-end",
+            }
+        );
         let mut header = vec![
             format!("Calibrated from {name} by: {}", cmd.join(" ")),
             format!(
-                "Fitted with the {m} slapdown model, friction {f}; compare with: caskdrop validate {} --model {m} --friction {f}",
+                "Fitted with the {m} slapdown model, friction {f}{extra}; compare with: caskdrop validate {} --model {m} --friction {f}{extra}",
                 out.display(),
                 f = a.friction,
                 m = match a.model {

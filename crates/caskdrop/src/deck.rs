@@ -147,6 +147,7 @@ struct RawZone {
     material: S,
     cells: S,
     crush_strength: S,
+    lockup_strain: Option<F>,
     rest: Option<Spanned<bool>>,
     #[serde(default)]
     regions: Vec<Spanned<RawRegion>>,
@@ -499,7 +500,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         top_at,
         End::Top,
         &names,
-        &materials,
+        &mut materials,
         &overpack,
         overpack_at,
         "limiters.top",
@@ -553,7 +554,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
                 top_at,
                 End::Bottom,
                 &names,
-                &materials,
+                &mut materials,
                 &overpack,
                 overpack_at,
                 "limiters.bottom (same as top)",
@@ -565,7 +566,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             lims.bottom.span().start,
             End::Bottom,
             &names,
-            &materials,
+            &mut materials,
             &overpack,
             overpack_at,
             "limiters.bottom",
@@ -956,7 +957,7 @@ fn limiter(
     at_offset: usize,
     end: End,
     names: &[String],
-    materials: &[Material],
+    materials: &mut Vec<Material>,
     overpack: &SolidOfRevolution,
     overpack_at: usize,
     at: &str,
@@ -1116,6 +1117,63 @@ fn limiter(
     })
 }
 
+/// The material of a zone that overrides its material's lock-up strain (`lockup_strain` in a
+/// `[[limiters.*.zones]]` table): a private copy of material `mi` named `MATERIAL@ZONE`, equal
+/// to it except eps_L (so the zone follows p = p_c [1 + k ((eps - eps_L,zone) / (1 - eps_L,zone))^2]
+/// past its own lock-up). The copy is shared by the zones of that name in both limiters when they
+/// give the same value; a different value gets its own copy (`MATERIAL@ZONE#2`, ...). Errors: a
+/// material with a coupon table (no analytic eps_L), a value outside (eps_e, 1).
+fn zone_material(
+    ctx: &Ctx,
+    materials: &mut Vec<Material>,
+    mi: usize,
+    zone: &str,
+    l: &F,
+    field: &str,
+) -> Result<usize, DeckError> {
+    let base = materials[mi].clone();
+    let PressureLaw::Analytic { elastic_strain, .. } = base.law else {
+        return Err(ctx.err(
+            l.span().start,
+            field,
+            Some(format!("{}", l.get_ref())),
+            format!(
+                "material {} has a coupon table; a zone's lockup_strain overrides the analytic law's eps_L only",
+                base.name
+            ),
+        ));
+    };
+    let v = ctx.num(
+        l,
+        elastic_strain,
+        1.0,
+        false,
+        field,
+        "the zone's lock-up strain, above its material's elastic_strain and below 1",
+    )?;
+    let mut law = base.law.clone();
+    if let PressureLaw::Analytic { lockup_strain, .. } = &mut law {
+        *lockup_strain = v;
+    }
+    let stem = format!("{}@{zone}", base.name);
+    let mut k = 1;
+    loop {
+        let name = if k == 1 {
+            stem.clone()
+        } else {
+            format!("{stem}#{k}")
+        };
+        match materials.iter().position(|m| m.name == name) {
+            Some(j) if materials[j].law == law => return Ok(j),
+            Some(_) => k += 1,
+            None => {
+                materials.push(Material { name, law, ..base });
+                return Ok(materials.len() - 1);
+            }
+        }
+    }
+}
+
 /// A user-supplied F-d curve: CSV with header `crush [unit],force [unit]` (e.g.
 /// `crush [in],force [kip]`), rows of numbers, crush strictly increasing from 0, force >= 0.
 fn fd_curve(
@@ -1224,7 +1282,7 @@ fn zones(
     r: &RawLimiter,
     at_offset: usize,
     names: &[String],
-    materials: &[Material],
+    materials: &mut Vec<Material>,
     envelope: &SolidOfRevolution,
     core: &RigidCore,
     at: &str,
@@ -1311,6 +1369,10 @@ fn zones(
             }
             regions.push(region);
         }
+        let mi = match &z.lockup_strain {
+            None => mi,
+            Some(l) => zone_material(ctx, materials, mi, z.name.get_ref(), l, &f("lockup_strain"))?,
+        };
         let rest = z.rest.as_ref().is_some_and(|r| *r.get_ref());
         if !rest && regions.is_empty() {
             return Err(ctx.err(zs.span().start, &f("regions"), None, "a zone needs regions, or rest = true for the zone that fills the remaining honeycomb"));

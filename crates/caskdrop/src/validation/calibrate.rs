@@ -17,7 +17,7 @@ use super::lm::{inverse, levenberg_marquardt, normal_equations, LmOptions, LmRes
 use super::params::{parse_tie, resolve, Param, Tie};
 use super::report::friction_text;
 use super::report::{Quantity, ValidationReport};
-use super::runner::{plan_cases, PlannedCase, Prediction, Runner};
+use super::runner::{plan_cases, AccelAt, PlannedCase, Prediction, Runner};
 use super::tests_file::{TestsFile, TABLE1_IDS};
 use super::ValidationError;
 use crate::dynamics::{Friction, Model};
@@ -98,6 +98,11 @@ pub struct CalibrationSpec {
     pub model: Model,
     /// friction at the target (planar model)
     pub friction: Friction,
+    /// paper model: carry the primary's angular impulse into step 2
+    /// (`DropOptions::paper_carry_spin`)
+    pub paper_carry_spin: bool,
+    /// where the compared deceleration is read
+    pub accel_at: AccelAt,
     /// solver settings
     pub lm: LmOptions,
     /// starting points: every parameter's deck value times each of these factors; the fit
@@ -119,6 +124,8 @@ impl Default for CalibrationSpec {
             cases: Vec::new(),
             model: Model::Paper,
             friction: Friction::None,
+            paper_carry_spin: false,
+            accel_at: AccelAt::Cg,
             lm: LmOptions::default(),
             starts: vec![1.0, 0.8, 1.25],
             scatter: 6,
@@ -518,6 +525,7 @@ fn sensitivity_params(full: &Package, params: &[Param]) -> Vec<Param> {
     let locks = full
         .materials
         .iter()
+        .filter(|m| !m.name.contains('@'))
         .map(|m| format!("{}.lockup_strain", m.name));
     for e in zones.chain(locks) {
         if let Ok(q) = resolve(full, &e) {
@@ -549,9 +557,10 @@ pub fn calibrate(
     let opts = DropOptions {
         model: spec.model,
         friction: spec.friction,
+        paper_carry_spin: spec.paper_carry_spin,
         ..DropOptions::default()
     };
-    let runner = Runner::with_options(full, cases, s, opts)?;
+    let runner = Runner::with_options(full, cases, s, opts)?.reading_at(spec.accel_at);
     let x0: Vec<f64> = params.iter().map(|q| q.get(full).ln()).collect();
     let lo: Vec<f64> = params.iter().map(|q| q.lower.ln()).collect();
     let hi: Vec<f64> = params.iter().map(|q| q.upper.ln()).collect();
@@ -596,13 +605,15 @@ pub fn calibrate(
         let refs: Vec<&str> = rep_ids.iter().map(String::as_str).collect();
         plan_cases(full, tests, &refs)
             .ok()
-            .map(|c| Runner::with_options(full, c, s, opts))
+            .map(|c| Runner::with_options(full, c, s, opts).map(|r| r.reading_at(spec.accel_at)))
             .transpose()?
     };
     let rr = rep_runner.as_ref().unwrap_or(&runner);
     let mut before =
         ValidationReport::new(full, tests, s, spec.model, &rr.cases, rr.predict_base());
     before.friction = friction_text(spec.friction);
+    before.paper_spin = spec.paper_carry_spin;
+    before.accel_at = spec.accel_at;
     let mut after = ValidationReport::new(
         &full_fitted,
         tests,
@@ -612,6 +623,8 @@ pub fn calibrate(
         rr.predict(&apply(&rr.package, &params, &ties, &sol.x)),
     );
     after.friction = friction_text(spec.friction);
+    after.paper_spin = spec.paper_carry_spin;
+    after.accel_at = spec.accel_at;
     Ok(CalibrationReport {
         params: fitted,
         ties: ties

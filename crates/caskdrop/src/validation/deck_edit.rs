@@ -57,8 +57,9 @@ fn set_in(item: &mut Item, key: &str, new: Value, what: &str) -> Result<(), Vali
     Ok(())
 }
 
-/// Edit the zone-strength, dynamic-multiplier and lock-up (strain, stiffness) values of `values` (SI, as fitted)
-/// into deck `src`, and put `header` lines (without the `# `) as a comment at its top. The
+/// Edit the zone-strength, zone lock-up strain (a zone's `lockup_strain` override),
+/// dynamic-multiplier and lock-up (strain, stiffness) values of `values` (SI, as fitted) into deck
+/// `src`, and put `header` lines (without the `# `) as a comment at its top. The
 /// values go into every limiter that declares the zone (a `same_as` limiter follows its model).
 pub fn calibrated_deck(
     src: &str,
@@ -70,7 +71,8 @@ pub fn calibrated_deck(
         .map_err(|e: toml_edit::TomlError| edit_err(e.to_string()))?;
     for (q, v) in values {
         match &q.target {
-            Target::ZoneStrength(name) => {
+            Target::ZoneStrength(name) | Target::ZoneLockupStrain(name) => {
+                let strength = matches!(q.target, Target::ZoneStrength(_));
                 let mut found = false;
                 let lims = doc
                     .get_mut("limiters")
@@ -82,7 +84,17 @@ pub fn calibrated_deck(
                         continue;
                     };
                     for z in zones.iter_mut() {
-                        if z.get("name").and_then(Item::as_str) == Some(name.as_str()) {
+                        if z.get("name").and_then(Item::as_str) == Some(name.as_str()) && !strength
+                        {
+                            let text = significant(*v, 6).parse::<f64>().unwrap_or(*v);
+                            match z.get_mut("lockup_strain").and_then(Item::as_value_mut) {
+                                Some(slot) => set_keep_decor(slot, Value::from(text)),
+                                None => {
+                                    z.insert("lockup_strain", toml_edit::value(text));
+                                }
+                            }
+                            found = true;
+                        } else if z.get("name").and_then(Item::as_str) == Some(name.as_str()) {
                             let orig = z
                                 .get("crush_strength")
                                 .and_then(Item::as_str)

@@ -18,6 +18,10 @@ pub enum Target {
     DynamicB(usize),
     /// lock-up strain eps_L of the analytic pressure law of material `index`
     LockupStrain(usize),
+    /// lock-up strain eps_L of the zone with this name alone (both limiters): the zone gets its
+    /// own copy `MATERIAL@ZONE` of its material (as a deck zone's `lockup_strain` does), equal to
+    /// it except eps_L
+    ZoneLockupStrain(String),
     /// lock-up stiffness k of the analytic pressure law of material `index`
     /// (p = p_c [1 + k ((eps - eps_L) / (1 - eps_L))^2] past lock-up)
     LockupStiffness(usize),
@@ -42,9 +46,10 @@ impl Param {
         match self.target {
             Target::ZoneStrength(_) => ("psi", PSI),
             Target::DynamicB(_) => ("s/m", 1.0),
-            Target::DynamicA(_) | Target::LockupStrain(_) | Target::LockupStiffness(_) => {
-                ("-", 1.0)
-            }
+            Target::DynamicA(_)
+            | Target::LockupStrain(_)
+            | Target::ZoneLockupStrain(_)
+            | Target::LockupStiffness(_) => ("-", 1.0),
         }
     }
 
@@ -75,6 +80,17 @@ impl Param {
                 PressureLaw::Analytic { lockup_strain, .. } => lockup_strain,
                 _ => f64::NAN,
             },
+            Target::ZoneLockupStrain(z) => p.limiters[0]
+                .geometry
+                .zones
+                .zones
+                .iter()
+                .find(|x| &x.name == z)
+                .and_then(|x| p.materials.get(x.material))
+                .map_or(f64::NAN, |m| match m.law {
+                    PressureLaw::Analytic { lockup_strain, .. } => lockup_strain,
+                    _ => f64::NAN,
+                }),
             Target::LockupStiffness(m) => match p.materials[*m].law {
                 PressureLaw::Analytic {
                     lockup_stiffness, ..
@@ -84,8 +100,41 @@ impl Param {
         }
     }
 
-    /// Set the parameter in `p` to `v` (SI): a zone's strength in both limiters.
+    /// Set the parameter in `p` to `v` (SI): a zone's strength or lock-up strain in both
+    /// limiters. A material's dynamic a, b and lock-up stiffness also go into its per-zone copies
+    /// (`MATERIAL@ZONE`); its lock-up strain does not (those zones have their own).
     pub fn set(&self, p: &mut Package, v: f64) {
+        let copies: Vec<usize> = match &self.target {
+            Target::DynamicA(m) | Target::DynamicB(m) | Target::LockupStiffness(m) => {
+                let stem = format!("{}@", p.materials[*m].name);
+                (0..p.materials.len())
+                    .filter(|&j| j == *m || p.materials[j].name.starts_with(&stem))
+                    .collect()
+            }
+            _ => Vec::new(),
+        };
+        for j in copies {
+            match &self.target {
+                Target::DynamicA(_) => {
+                    if let DynamicLaw::Linear { a, .. } = &mut p.materials[j].dynamic {
+                        *a = v;
+                    }
+                }
+                Target::DynamicB(_) => {
+                    if let DynamicLaw::Linear { b, .. } = &mut p.materials[j].dynamic {
+                        *b = v;
+                    }
+                }
+                _ => {
+                    if let PressureLaw::Analytic {
+                        lockup_stiffness, ..
+                    } = &mut p.materials[j].law
+                    {
+                        *lockup_stiffness = v;
+                    }
+                }
+            }
+        }
         match &self.target {
             Target::ZoneStrength(z) => {
                 for l in p.limiters.iter_mut() {
@@ -94,14 +143,22 @@ impl Param {
                     }
                 }
             }
-            Target::DynamicA(m) => {
-                if let DynamicLaw::Linear { a, .. } = &mut p.materials[*m].dynamic {
-                    *a = v;
-                }
-            }
-            Target::DynamicB(m) => {
-                if let DynamicLaw::Linear { b, .. } = &mut p.materials[*m].dynamic {
-                    *b = v;
+            Target::DynamicA(_) | Target::DynamicB(_) | Target::LockupStiffness(_) => {}
+            Target::ZoneLockupStrain(z) => {
+                for li in 0..p.limiters.len() {
+                    for zi in 0..p.limiters[li].geometry.zones.zones.len() {
+                        if &p.limiters[li].geometry.zones.zones[zi].name != z {
+                            continue;
+                        }
+                        let mi =
+                            own_material(p, p.limiters[li].geometry.zones.zones[zi].material, z);
+                        p.limiters[li].geometry.zones.zones[zi].material = mi;
+                        if let PressureLaw::Analytic { lockup_strain, .. } =
+                            &mut p.materials[mi].law
+                        {
+                            *lockup_strain = v;
+                        }
+                    }
                 }
             }
             Target::LockupStrain(m) => {
@@ -109,16 +166,30 @@ impl Param {
                     *lockup_strain = v;
                 }
             }
-            Target::LockupStiffness(m) => {
-                if let PressureLaw::Analytic {
-                    lockup_stiffness, ..
-                } = &mut p.materials[*m].law
-                {
-                    *lockup_stiffness = v;
-                }
-            }
         }
     }
+}
+
+/// The index of zone `zone`'s own material `BASE@ZONE` (BASE: material `mi`'s name before any
+/// `@`), added as a copy of material `mi` when the package does not have it yet.
+fn own_material(p: &mut Package, mi: usize, zone: &str) -> usize {
+    let base = p.materials[mi]
+        .name
+        .split('@')
+        .next()
+        .unwrap_or("")
+        .to_string();
+    let name = format!("{base}@{zone}");
+    if p.materials[mi].name == name {
+        return mi;
+    }
+    if let Some(j) = p.materials.iter().position(|m| m.name == name) {
+        return j;
+    }
+    let mut copy = p.materials[mi].clone();
+    copy.name = name;
+    p.materials.push(copy);
+    p.materials.len() - 1
 }
 
 /// The material parameter keys.
@@ -138,15 +209,28 @@ pub fn known_names(p: &Package) -> Vec<String> {
         .iter()
         .map(|z| format!("zone.{}", z.name))
         .collect();
-    for m in &p.materials {
+    v.extend(
+        p.limiters[0]
+            .geometry
+            .zones
+            .zones
+            .iter()
+            .map(|z| format!("zone.{}.lockup_strain", z.name)),
+    );
+    for m in p.materials.iter().filter(|m| !m.name.contains('@')) {
         for k in KEYS {
             v.push(format!("{}.{k}", m.name));
         }
     }
-    if p.materials.len() == 1 {
+    if base_materials(p) == 1 {
         v.extend(KEYS.map(String::from));
     }
     v
+}
+
+/// The number of the deck's own materials (not counting the per-zone copies `MATERIAL@ZONE`).
+fn base_materials(p: &Package) -> usize {
+    p.materials.iter().filter(|m| !m.name.contains('@')).count()
 }
 
 /// Resolve a parameter name against the package:
@@ -157,6 +241,8 @@ pub fn known_names(p: &Package) -> Vec<String> {
 ///   z = a + b v (paper section 6), bounds a in [0.2, 5], b in [1e-5, 1] s/m;
 /// * `MATERIAL.lockup_strain` (or `lockup_strain`): eps_L of the pressure law (section 3), bounds
 ///   [eps_e + 0.05, 0.98];
+/// * `zone.NAME.lockup_strain`: eps_L of that zone alone (its own copy `MATERIAL@NAME` of its
+///   material), bounds [eps_e + 0.05, 0.98];
 /// * `MATERIAL.lockup_stiffness` (or `lockup_stiffness`): k of the lock-up rise
 ///   p = p_c [1 + k ((eps - eps_L) / (1 - eps_L))^2], bounds [0.5, 500].
 pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
@@ -165,6 +251,28 @@ pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
         hint: format!("known parameters: {}", known_names(p).join(", ")),
     };
     let zones = &p.limiters[0].geometry.zones.zones;
+    if let Some(zn) = name
+        .strip_prefix("zone.")
+        .and_then(|n| n.strip_suffix(".lockup_strain"))
+    {
+        let z = zones.iter().find(|z| z.name == zn).ok_or_else(unknown)?;
+        let m = &p.materials[z.material];
+        return match m.law {
+            PressureLaw::Analytic { elastic_strain, .. } => Ok(Param {
+                name: format!("zone.{zn}.lockup_strain"),
+                target: Target::ZoneLockupStrain(zn.to_string()),
+                lower: elastic_strain + 0.05,
+                upper: 0.98,
+            }),
+            PressureLaw::Table { .. } => Err(ValidationError::BadParameter {
+                name: name.into(),
+                reason: format!(
+                    "zone {zn}: its material {} has a coupon table, not an analytic law",
+                    m.name
+                ),
+            }),
+        };
+    }
     let zone_name = name.strip_prefix("zone.").unwrap_or(name);
     if let Some(z) = zones.iter().find(|z| z.name == zone_name) {
         if !p.limiters[1]
@@ -196,7 +304,7 @@ pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
         Some(k) => {
             let prefix = &name[..name.len() - k.len()];
             let m = if prefix.is_empty() {
-                if p.materials.len() != 1 {
+                if base_materials(p) != 1 {
                     return Err(ValidationError::BadParameter {
                         name: name.into(),
                         reason: format!(

@@ -7,7 +7,7 @@
 //!
 //! the mean absolute error per quantity, and the similitude table.
 
-use super::runner::{plan_cases, PlannedCase, Prediction, Runner};
+use super::runner::{plan_cases, AccelAt, PlannedCase, Prediction, Runner};
 use super::tests_file::{CaseKind, Quantities, TestsFile, TABLE1_IDS};
 use super::ValidationError;
 use crate::dynamics::Model;
@@ -224,6 +224,10 @@ pub struct ValidationReport {
     pub model: Model,
     /// friction at the target (planar model), as text
     pub friction: String,
+    /// paper model: the primary's angular impulse carried into step 2 (`DropOptions::paper_carry_spin`)
+    pub paper_spin: bool,
+    /// where the compared deceleration is read
+    pub accel_at: AccelAt,
     /// the cases
     pub cases: Vec<CaseResult>,
     /// mean absolute errors
@@ -268,6 +272,8 @@ impl ValidationReport {
             scale,
             model,
             friction: String::from("none"),
+            paper_spin: false,
+            accel_at: AccelAt::Cg,
             summary: summarize(&cases),
             cases,
         }
@@ -277,10 +283,19 @@ impl ValidationReport {
     /// and a flag (bottoming, failed run). Notes: the summary, the source, "geometry inferred".
     pub fn table(&self) -> Table {
         self.table_titled(&format!(
-            "caskdrop validate: {} against Table 1, {} model, friction {}, test article at scale {} (9 m drop) scaled to full size",
+            "caskdrop validate: {} against Table 1, {} model{}, friction {}, deceleration at the {}, test article at scale {} (9 m drop) scaled to full size",
             self.package,
             format!("{:?}", self.model).to_lowercase(),
+            if self.paper_spin && self.model == Model::Paper {
+                " (spin carried into step 2)"
+            } else {
+                ""
+            },
             self.friction,
+            match self.accel_at {
+                AccelAt::Cg => "CG",
+                AccelAt::ImpactEnd => "impact end",
+            },
             self.scale
         ))
     }
@@ -392,12 +407,24 @@ pub fn validate_with(
     tests: &TestsFile,
     o: &DropOptions,
 ) -> Result<ValidationReport, ValidationError> {
+    validate_at(full, tests, o, AccelAt::Cg)
+}
+
+/// [`validate_with`], the compared deceleration read where `at` says.
+pub fn validate_at(
+    full: &Package,
+    tests: &TestsFile,
+    o: &DropOptions,
+    at: AccelAt,
+) -> Result<ValidationReport, ValidationError> {
     let cases = plan_cases(full, tests, &TABLE1_IDS)?;
     let s = tests.test_scale();
-    let runner = Runner::with_options(full, cases.clone(), s, *o)?;
+    let runner = Runner::with_options(full, cases.clone(), s, *o)?.reading_at(at);
     let preds = runner.predict_base();
     let mut r = ValidationReport::new(full, tests, s, o.model, &cases, preds);
     r.friction = friction_text(o.friction);
+    r.paper_spin = o.paper_carry_spin;
+    r.accel_at = at;
     Ok(r)
 }
 
@@ -447,11 +474,25 @@ pub fn similitude_with(
     tests: &TestsFile,
     o: &DropOptions,
 ) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
+    similitude_at(full, tests, o, AccelAt::Cg)
+}
+
+/// [`similitude_with`], the deceleration read where `at` says.
+pub fn similitude_at(
+    full: &Package,
+    tests: &TestsFile,
+    o: &DropOptions,
+    at: AccelAt,
+) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
     let model = o.model;
     let cases = plan_cases(full, tests, &TABLE1_IDS)?;
     let s = tests.test_scale();
-    let rep = Runner::with_options(full, cases.clone(), s, *o)?.predict_base();
-    let fs = Runner::with_options(full, cases.clone(), 1.0, *o)?.predict_base();
+    let rep = Runner::with_options(full, cases.clone(), s, *o)?
+        .reading_at(at)
+        .predict_base();
+    let fs = Runner::with_options(full, cases.clone(), 1.0, *o)?
+        .reading_at(at)
+        .predict_base();
     let mut rows = Vec::new();
     let mut t = Table::new(
         format!(

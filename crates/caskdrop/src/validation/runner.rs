@@ -13,7 +13,7 @@
 
 use super::tests_file::{CaseKind, TestCase, TestsFile};
 use super::ValidationError;
-use crate::dynamics::{ImpactSummary, Model};
+use crate::dynamics::{ImpactSummary, Limiter, Model};
 use crate::package::{End, Package};
 use crate::pipeline::{
     run_with_tables, single_impact_angle, table_range, DropOptions, PackageAreas,
@@ -25,6 +25,47 @@ use serde::Serialize;
 /// Largest difference (deg) between a CG-over-corner test's angle and the deck's
 /// CG-over-corner angle for the test to fit the deck.
 pub const CGOC_ANGLE_TOLERANCE_DEG: f64 = 0.5;
+
+/// Where the compared peak deceleration is read (the paper does not say where its
+/// accelerometers were).
+///
+/// * `Cg`: the CG's vertical rigid-body deceleration, `ImpactSummary::peak_g`.
+/// * `ImpactEnd`: the vertical deceleration a_cg + alpha x r - omega^2 r at the end of the
+///   limiter that crushes in that impact (`peak_g_top_end` / `peak_g_bottom_end`; the CG's for a
+///   side drop, where both limiters crush). Without rotation (end drop, side drop, the paper
+///   model's step 1) it equals the CG's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AccelAt {
+    /// at the CG (default)
+    #[default]
+    Cg,
+    /// at the end of the limiter crushing in the impact
+    ImpactEnd,
+}
+
+impl AccelAt {
+    /// `cg` or `impact-end`.
+    pub fn text(self) -> &'static str {
+        match self {
+            AccelAt::Cg => "cg",
+            AccelAt::ImpactEnd => "impact-end",
+        }
+    }
+
+    /// Parse `cg` or `impact-end`.
+    pub fn parse(s: &str) -> Result<AccelAt, ValidationError> {
+        match s {
+            "cg" => Ok(AccelAt::Cg),
+            "impact-end" => Ok(AccelAt::ImpactEnd),
+            _ => Err(ValidationError::BadOption {
+                option: "--accel-at",
+                value: s.into(),
+                expected: "expected cg or impact-end".into(),
+            }),
+        }
+    }
+}
 
 /// A test case, checked against the deck, with the angle it is run at.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -130,8 +171,14 @@ pub fn plan_cases(
 /// The predicted values of one case, full size.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Prediction {
-    /// peak rigid-body deceleration at the CG (g), full size
+    /// the compared peak deceleration (g), full size: `decel_cg_g` or `decel_end_g` as
+    /// [`AccelAt`] says
     pub decel_g: f64,
+    /// peak rigid-body deceleration at the CG (g), full size
+    pub decel_cg_g: f64,
+    /// peak deceleration at the end of the limiter crushing in this impact (g), full size (the
+    /// CG's for a side drop)
+    pub decel_end_g: f64,
     /// the crush compared with the measurement (in): external-interface crush when only that was
     /// measured (CG-over-corner), else the total
     pub crush_in: f64,
@@ -149,11 +196,28 @@ pub struct Prediction {
     pub end: String,
 }
 
-/// Full-size values of one impact of a replica at scale `s`: a x s, d / s, t / s.
-pub fn scale_up(imp: &ImpactSummary, external: bool, available: f64, s: f64) -> Prediction {
+/// Full-size values of one impact of a replica at scale `s`: a x s, d / s, t / s; the compared
+/// deceleration read where `at` says.
+pub fn scale_up(
+    imp: &ImpactSummary,
+    external: bool,
+    available: f64,
+    s: f64,
+    at: AccelAt,
+) -> Prediction {
     let len = |m: f64| m / s / INCH;
+    let end = match imp.limiter {
+        Limiter::Top => imp.peak_g_top_end,
+        Limiter::Bottom => imp.peak_g_bottom_end,
+        Limiter::Both => imp.peak_g,
+    };
     Prediction {
-        decel_g: imp.peak_g * s,
+        decel_g: match at {
+            AccelAt::Cg => imp.peak_g,
+            AccelAt::ImpactEnd => end,
+        } * s,
+        decel_cg_g: imp.peak_g * s,
+        decel_end_g: end * s,
         crush_in: len(if external {
             imp.max_crush_ext
         } else {
@@ -189,6 +253,8 @@ pub struct Runner {
     pub scale: f64,
     /// drop options (model, tolerance)
     pub options: DropOptions,
+    /// where the compared deceleration is read
+    pub accel_at: AccelAt,
     groups: Vec<Group>,
 }
 
@@ -246,8 +312,15 @@ impl Runner {
             package,
             scale,
             options,
+            accel_at: AccelAt::Cg,
             groups,
         })
+    }
+
+    /// The runner reading the compared deceleration at `at`.
+    pub fn reading_at(mut self, at: AccelAt) -> Runner {
+        self.accel_at = at;
+        self
     }
 
     /// Predict every case with the replica `p` (the runner's package with changed strengths,
@@ -301,6 +374,7 @@ impl Runner {
                                             c.test.external_crush(),
                                             model.available_crush(own),
                                             self.scale,
+                                            self.accel_at,
                                         ))
                                     }
                                 }
