@@ -159,3 +159,53 @@ fn errors_exit_non_zero_with_a_message() {
     assert!(!ok);
     assert!(err.contains("--weights"), "{err}");
 }
+
+#[test]
+fn accel_at_and_paper_spin_options() {
+    let d = tmp("options");
+    let (ok, out, err) = caskdrop(&[
+        "validate",
+        "--model",
+        "planar",
+        "--accel-at",
+        "impact-end",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("deceleration at the impact end"), "{out}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("validation.json")).unwrap()).unwrap();
+    assert_eq!(json["validation"]["accel_at"], "impact-end");
+    for c in json["validation"]["cases"].as_array().unwrap() {
+        let p = &c["caskdrop"];
+        // the compared value is the end's; both are written
+        assert_eq!(p["decel_g"], p["decel_end_g"], "{}", c["id"]);
+        assert!(p["decel_cg_g"].as_f64().unwrap() > 0.0);
+    }
+    let (ok, out, err) = caskdrop(&["validate", "--paper-spin"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("spin carried into step 2"), "{out}");
+    let (ok, _, err) = caskdrop(&["validate", "--accel-at", "tip"]);
+    assert!(!ok);
+    assert!(err.contains("--accel-at"), "{err}");
+    // the calibrated deck's header names the options, so the compare command reproduces the fit
+    let out_deck = d.join("cal.toml");
+    let (ok, out, err) = caskdrop(&[
+        "calibrate",
+        &deck(),
+        "--fit",
+        "zone.S,zone.S.lockup_strain",
+        "--cases",
+        "C",
+        "--paper-spin",
+        "--out",
+        out_deck.to_str().unwrap(),
+    ]);
+    assert!(ok, "{out}\n{err}");
+    let text = std::fs::read_to_string(&out_deck).unwrap();
+    assert!(text.contains("--friction none --paper-spin"), "{text}");
+    assert!(text.contains("lockup_strain = "), "{text}");
+    let (ok, _, err) = caskdrop(&["validate", out_deck.to_str().unwrap(), "--paper-spin"]);
+    assert!(ok, "{err}");
+}
