@@ -281,8 +281,10 @@ pub fn paper_slapdown(
     let transition_loss = step1_energy.elastic;
     let mut t = s1.t;
     if prim.end != EndReason::StepEnd {
-        // no maximum before the time limit: return step 1 alone
-        prim.end = EndReason::TimeLimit;
+        // bottomed, or no maximum before the time limit: return step 1 alone
+        if prim.end != EndReason::Bottomed {
+            prim.end = EndReason::TimeLimit;
+        }
         return Ok(Response {
             kind: ResponseKind::PaperSlapdown,
             history,
@@ -454,6 +456,9 @@ pub fn paper_slapdown(
                 } else if prim.bottoming.is_none() {
                     prim.bottoming = b;
                 }
+                sec.end = EndReason::Bottomed;
+                last = make(step3, contacts, bottomed);
+                break;
             }
             Ev::Rest => {
                 sec.end = EndReason::Rest;

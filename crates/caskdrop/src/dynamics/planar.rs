@@ -678,6 +678,8 @@ pub fn planar_drop(
                     time: t,
                     crush: e.d[i],
                 });
+                end_reason = EndReason::Bottomed;
+                stop = true;
             }
             Ev::Rest(i) => {
                 // the rebound stopped while still in contact (not the apex of a bounce in flight)

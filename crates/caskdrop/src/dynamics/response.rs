@@ -27,6 +27,10 @@ pub enum EndReason {
     StepEnd,
     /// the time limit was reached
     TimeLimit,
+    /// the crush reached the available crush: the overpack meets the target through the limiter
+    /// and the static curve ends; the run stops there (what follows is a rigid impact the model
+    /// does not describe)
+    Bottomed,
 }
 
 /// Crush reaching the available crush (the overpack meets the target through the limiter).

@@ -288,6 +288,8 @@ pub(crate) fn run(
                             crush: y[0],
                         });
                     }
+                    end_reason = EndReason::Bottomed;
+                    break;
                 }
                 Ev::Rest => {
                     end_reason = EndReason::Rest;
