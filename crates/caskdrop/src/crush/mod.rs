@@ -250,6 +250,7 @@ impl CrushCurve {
         let (theta, available, n, ip) = (areas.theta, areas.available, areas.steps, &areas.areas);
         let delta = available / n as f64;
         let zones = &zones_map.zones;
+        let strengths: Vec<f64> = zones.iter().map(|z| z.crush_strength).collect();
         let nz = zones.len();
         let laws: Vec<&Material> = zones.iter().map(|z| &materials[z.material]).collect();
         let zone_forces = |areas: &[Vec<f64>], k: usize, eps: f64| -> Vec<f64> {
@@ -271,7 +272,7 @@ impl CrushCurve {
             area_ext: (0..nz).map(|z| vec![ip.external.area[z][0]]).collect(),
             area_int: (0..nz).map(|z| vec![ip.internal.area[z][0]]).collect(),
             zone_force: vec![vec![0.0]; nz],
-            centroid_u: vec![ip.external.centroid_u(0)],
+            centroid_u: vec![ip.external.centroid_u(0, &strengths)],
             energy: vec![0.0],
             lockup_crush: laws
                 .iter()
@@ -306,7 +307,9 @@ impl CrushCurve {
                 curve.area_int[z].push(ip.internal.area[z][ki]);
                 curve.zone_force[z].push(part);
             }
-            curve.centroid_u.push(ip.external.centroid_u(ke.max(1)));
+            curve
+                .centroid_u
+                .push(ip.external.centroid_u(ke.max(1), &strengths));
             curve.energy.push(e_prev + 0.5 * (f + f_prev) * delta);
         }
         Ok(curve)

@@ -61,10 +61,9 @@ pub struct InterfaceAreas {
     /// off-axis-weighted area per zone per node: sum of k_c dA over the footprint (m^2), where
     /// k_c is the off-axis strength factor of the column
     pub weighted: Vec<Vec<f64>>,
-    /// first moment of the strength-weighted footprint about u = 0: sum of p_c k_c u dA (N m)
-    pub moment_u: Vec<f64>,
-    /// sum of p_c k_c dA (N), the plateau force, used with `moment_u` for the centroid
-    pub plateau_force: Vec<f64>,
+    /// first moment about u = 0 of the off-axis-weighted footprint per zone: sum of k_c u dA
+    /// (m^3), moment[zone][k]; with the zones' crush strengths it gives the force centroid
+    pub moment: Vec<Vec<f64>>,
 }
 
 impl InterfaceAreas {
@@ -73,18 +72,23 @@ impl InterfaceAreas {
             delta,
             area: vec![vec![0.0; nodes]; zones],
             weighted: vec![vec![0.0; nodes]; zones],
-            moment_u: vec![0.0; nodes],
-            plateau_force: vec![0.0; nodes],
+            moment: vec![vec![0.0; nodes]; zones],
         }
     }
     /// Total geometric area at node k.
     pub fn total_area(&self, k: usize) -> f64 {
         self.area.iter().map(|a| a[k]).sum()
     }
-    /// u of the centroid of the strength-weighted footprint at node k (0 where it is empty).
-    pub fn centroid_u(&self, k: usize) -> f64 {
-        if self.plateau_force[k] > 0.0 {
-            self.moment_u[k] / self.plateau_force[k]
+    /// u of the force centroid of the footprint at node k for zone crush strengths `p` (Pa):
+    /// u_c = sum_z p_z M_z / sum_z p_z W_z (0 where the footprint is empty).
+    pub fn centroid_u(&self, k: usize, p: &[f64]) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for (z, pz) in p.iter().enumerate() {
+            num += pz * self.moment[z][k];
+            den += pz * self.weighted[z][k];
+        }
+        if den > 0.0 {
+            num / den
         } else {
             0.0
         }
@@ -107,7 +111,7 @@ struct PowGrid {
 }
 
 /// Weights of one deposit per channel: (channel, weight).
-type Weights = [(usize, f64); 4];
+type Weights = [(usize, f64); 3];
 
 impl PowGrid {
     fn new(nodes: usize, channels: usize, delta: f64) -> Self {
@@ -243,8 +247,8 @@ impl PowGrid {
     }
 }
 
-/// Accumulators for one interface: per zone area and weighted area, moment and plateau force,
-/// as channels z, nz + z, 2 nz and 2 nz + 1 of one grid.
+/// Accumulators for one interface: per zone area, weighted area and moment, as channels z,
+/// nz + z and 2 nz + z of one grid.
 struct Accum {
     zones: usize,
     grid: PowGrid,
@@ -255,7 +259,6 @@ struct Accum {
 struct Carried {
     zone: usize,
     factor: f64,
-    strength: f64,
     u: f64,
 }
 
@@ -263,18 +266,13 @@ impl Accum {
     fn new(zones: usize, nodes: usize, delta: f64) -> Self {
         Accum {
             zones,
-            grid: PowGrid::new(nodes, 2 * zones + 2, delta),
+            grid: PowGrid::new(nodes, 3 * zones.max(1), delta),
         }
     }
     fn weights(&self, c: Carried, da: f64) -> Weights {
         let nz = self.zones;
         let fw = da * c.factor;
-        [
-            (c.zone, da),
-            (nz + c.zone, fw),
-            (2 * nz, fw * c.strength * c.u),
-            (2 * nz + 1, fw * c.strength),
-        ]
+        [(c.zone, da), (nz + c.zone, fw), (2 * nz + c.zone, fw * c.u)]
     }
     fn segment(&mut self, lo: f64, hi: f64, da: f64, col: &Column, u: f64) {
         let Some(zone) = col.zone else { return };
@@ -282,7 +280,6 @@ impl Accum {
             Carried {
                 zone,
                 factor: col.factor,
-                strength: col.strength,
                 u,
             },
             da,
@@ -295,7 +292,6 @@ impl Accum {
             Carried {
                 zone,
                 factor: (cols[0].factor + cols[1].factor + cols[2].factor) / 3.0,
-                strength: cols[0].strength,
                 u: (us[0] + us[1] + us[2]) / 3.0,
             },
             da,
@@ -307,8 +303,7 @@ impl Accum {
         let mut out = InterfaceAreas::zeros(nz, self.grid.nodes, delta);
         out.area = (0..nz).map(|z| self.grid.values(z)).collect();
         out.weighted = (0..nz).map(|z| self.grid.values(nz + z)).collect();
-        out.moment_u = self.grid.values(2 * nz);
-        out.plateau_force = self.grid.values(2 * nz + 1);
+        out.moment = (0..nz).map(|z| self.grid.values(2 * nz + z)).collect();
         out
     }
 }
@@ -322,7 +317,6 @@ struct Column {
     geo: f64,
     zone: Option<usize>,
     factor: f64,
-    strength: f64,
     /// surface and zone identity: the height field is smooth between columns of equal id
     id: u64,
 }
@@ -332,7 +326,6 @@ const MISS: Column = Column {
     geo: f64::INFINITY,
     zone: None,
     factor: 0.0,
-    strength: 0.0,
     id: u64::MAX,
 };
 
@@ -483,7 +476,6 @@ fn classify(
                 geo: h,
                 zone: Some(zi),
                 factor: zone.cells.off_axis_factor(cos_phi, zone.transverse_ratio),
-                strength: zone.crush_strength,
                 id: zi as u64,
             }
         }
