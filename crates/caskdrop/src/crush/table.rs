@@ -181,8 +181,15 @@ impl LimiterModel for CrushTable {
     /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex.
     fn support_slope(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
-        let ((s, r), _) = self.envelope.support_points(o, 0.0);
-        (s - self.cg_s) * o.cos - r * o.sin
+        // the first lowest vertex (as support_points), without allocating
+        let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
+        for &(s, r) in &self.envelope.profile {
+            let d = o.depth(s, r);
+            if d > best.0 {
+                best = (d, s, r);
+            }
+        }
+        (best.1 - self.cg_s) * o.cos - best.2 * o.sin
     }
 
     fn contact_arm(&self, theta: f64, crush: f64) -> f64 {
@@ -217,6 +224,12 @@ impl LimiterModel for CrushTable {
     /// z = sum_z F_z z_z(v) / sum_z F_z, the zones' dynamic multipliers weighted by the force each
     /// zone carries at this crush (z = a + b v per material, paper section 6).
     fn dynamic_factor(&self, theta: f64, crush: f64, v: f64) -> f64 {
+        // one law for every zone (the usual case): no weighting needed
+        if let Some(first) = self.zone_dynamic.first() {
+            if self.zone_dynamic.iter().all(|l| l == first) {
+                return first.z(v);
+            }
+        }
         let (i, j, w) = self.bracket(theta);
         let c = if w < 0.5 {
             &self.curves[i]
