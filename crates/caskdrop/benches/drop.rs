@@ -83,13 +83,17 @@ fn main() {
     for model in [Model::Paper, Model::Planar] {
         let oo = DropOptions { model, ..o };
         let t = Instant::now();
+        // the paper model refuses the smallest angles (overlapping impacts): counted, not run
+        let mut refused = 0;
         for i in 0..=90 {
-            std::hint::black_box(
-                run_with_tables(&p, f64::to_radians(i as f64), &tables, &oo).expect("drop"),
-            );
+            if std::hint::black_box(run_with_tables(&p, f64::to_radians(i as f64), &tables, &oo))
+                .is_err()
+            {
+                refused += 1;
+            }
         }
         println!(
-            "  sweep of 91 angles, {model:?} model, one thread: {:8.1} ms",
+            "  sweep of 91 angles, {model:?} model, one thread: {:8.1} ms ({refused} angles refused by the model)",
             t.elapsed().as_secs_f64() * 1e3
         );
     }
