@@ -58,6 +58,19 @@ pub struct ValidateArgs {
     /// measured tests (JSON like data/table1.json); the built-in Table 1 when omitted
     #[arg(long)]
     tests: Option<PathBuf>,
+    #[command(flatten)]
+    opts: ModelOpts,
+    /// also run every test at full size and compare with the scaled-up test article
+    #[arg(long)]
+    similitude: bool,
+    /// write validation.csv, validation.json and validation.md here
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// The model options shared by `validate` and `calibrate`.
+#[derive(Args)]
+pub struct ModelOpts {
     /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
     #[arg(long, value_enum, default_value = "paper")]
     model: ModelArg,
@@ -72,12 +85,6 @@ pub struct ValidateArgs {
     /// limiter crushing in that impact; equal to the CG's without rotation)
     #[arg(long, value_enum, default_value = "cg")]
     accel_at: AccelAtArg,
-    /// also run every test at full size and compare with the scaled-up test article
-    #[arg(long)]
-    similitude: bool,
-    /// write validation.csv, validation.json and validation.md here
-    #[arg(long)]
-    out: Option<PathBuf>,
 }
 
 /// `caskdrop calibrate`.
@@ -103,20 +110,8 @@ pub struct CalibrateArgs {
     /// repeatable
     #[arg(long)]
     tie: Vec<String>,
-    /// slapdown model
-    #[arg(long, value_enum, default_value = "paper")]
-    model: ModelArg,
-    /// friction at the target (planar model): none, stick or mu=0.3
-    #[arg(long, default_value = "none")]
-    friction: String,
-    /// paper model: carry the primary impact's angular impulse into the rotation step (instead of
-    /// the paper's literal d(phi)/dt = 0 at the start of step 2)
-    #[arg(long)]
-    paper_spin: bool,
-    /// where the compared peak deceleration is read: cg (the CG) or impact-end (the end of the
-    /// limiter crushing in that impact; equal to the CG's without rotation)
-    #[arg(long, value_enum, default_value = "cg")]
-    accel_at: AccelAtArg,
+    #[command(flatten)]
+    opts: ModelOpts,
     /// write the calibrated deck here (comments and layout kept)
     #[arg(long)]
     out: Option<PathBuf>,
@@ -158,16 +153,16 @@ pub fn run_validate(a: &ValidateArgs) -> Result<()> {
     let (p, _, _) = load_deck_text(&a.deck)?;
     let tests = load_tests(&a.tests)?;
     let o = DropOptions {
-        model: a.model.into(),
-        friction: crate::parse_friction(&a.friction)?,
-        paper_carry_spin: a.paper_spin,
+        model: a.opts.model.into(),
+        friction: crate::parse_friction(&a.opts.friction)?,
+        paper_carry_spin: a.opts.paper_spin,
         ..DropOptions::default()
     };
-    let rep = validate_at(&p, &tests, &o, a.accel_at.into())?;
+    let rep = validate_at(&p, &tests, &o, a.opts.accel_at.into())?;
     let t = rep.table();
     println!("{}", t.to_text());
     let sim = if a.similitude {
-        let (rows, st) = similitude_at(&p, &tests, &o, a.accel_at.into())?;
+        let (rows, st) = similitude_at(&p, &tests, &o, a.opts.accel_at.into())?;
         println!("{}", st.to_text());
         Some((rows, st))
     } else {
@@ -208,10 +203,10 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         ties: a.tie.clone(),
         weights: Weights::parse(&a.weights)?,
         cases: a.cases.clone(),
-        model: a.model.into(),
-        friction: crate::parse_friction(&a.friction)?,
-        paper_carry_spin: a.paper_spin,
-        accel_at: a.accel_at.into(),
+        model: a.opts.model.into(),
+        friction: crate::parse_friction(&a.opts.friction)?,
+        paper_carry_spin: a.opts.paper_spin,
+        accel_at: a.opts.accel_at.into(),
         ..CalibrationSpec::default()
     };
     let rep = calibrate(&p, &tests, &spec)?;
@@ -243,8 +238,12 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
             .collect();
         let extra = format!(
             "{}{}",
-            if a.paper_spin { " --paper-spin" } else { "" },
-            match a.accel_at {
+            if a.opts.paper_spin {
+                " --paper-spin"
+            } else {
+                ""
+            },
+            match a.opts.accel_at {
                 AccelAtArg::Cg => "",
                 AccelAtArg::ImpactEnd => " --accel-at impact-end",
             }
@@ -254,8 +253,8 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
             format!(
                 "Fitted with the {m} slapdown model, friction {f}{extra}; compare with: caskdrop validate {} --model {m} --friction {f}{extra}",
                 out.display(),
-                f = a.friction,
-                m = match a.model {
+                f = a.opts.friction,
+                m = match a.opts.model {
                     ModelArg::Paper => "paper",
                     ModelArg::Planar => "planar",
                 }
