@@ -56,22 +56,6 @@ enum Which {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
-    Accel(accel::AccelArgs),
-    /// Compare a drop-test accelerogram with the prediction for the same case: metrics side by
-    /// side with errors, Sprague-Geers curve errors, SVG overlay
-    Compare(compare::CompareArgs),
-    /// Run the drop tests of Table 1 on the test article and compare with the measurements and
-    /// the paper's predictions (paper section 6)
-    Validate(validate::ValidateArgs),
-    /// Fit deck parameters (zone crush strengths, dynamic multiplier, lock-up strain) to measured
-    /// drop tests by least squares and write the calibrated deck
-    Calibrate(validate::CalibrateArgs),
-    /// Design envelope: drops over 0..90 deg for every tolerance case (crush strength, weight,
-    /// temperature), governing cases, verdict, attachment demand, optional Monte Carlo
-    Design(design::DesignArgs),
-    /// Self-contained HTML report of the design study (inline SVG plots, tables as CSV/JSON)
-    Report(design::ReportArgs),
     /// Validate a deck and print its derived quantities (mass, radius of gyration, L/k,
     /// CG-over-corner angle, available crush at 0, 15, CGOC and 90 deg)
     Check {
@@ -129,6 +113,22 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
+    Accel(accel::AccelArgs),
+    /// Compare a drop-test accelerogram with the prediction for the same case: metrics side by
+    /// side with errors, Sprague-Geers curve errors, SVG overlay
+    Compare(compare::CompareArgs),
+    /// Run the drop tests of Table 1 on the test article and compare with the measurements and
+    /// the paper's predictions (paper section 6)
+    Validate(validate::ValidateArgs),
+    /// Fit deck parameters (zone crush strengths, dynamic multiplier, lock-up strain) to measured
+    /// drop tests by least squares and write the calibrated deck
+    Calibrate(validate::CalibrateArgs),
+    /// Design envelope: drops over 0..90 deg for every tolerance case (crush strength, weight,
+    /// temperature), governing cases, verdict, attachment demand, optional Monte Carlo
+    Design(design::DesignArgs),
+    /// Self-contained HTML report of the design study (inline SVG plots, tables as CSV/JSON)
+    Report(design::ReportArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
