@@ -236,6 +236,12 @@ impl LinePlot {
                 }
             }
             for (j, pts) in runs.into_iter().filter(|r| !r.is_empty()).enumerate() {
+                // a run of one point has no line to draw: mark it
+                if pts.len() == 1 {
+                    chart
+                        .draw_series(std::iter::once(Circle::new(pts[0], 3, color.filled())))
+                        .map_err(|x| e(&x))?;
+                }
                 let anno = if s.dashed {
                     chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
                 } else {
