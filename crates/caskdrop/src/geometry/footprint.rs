@@ -35,7 +35,7 @@ impl Default for Resolution {
             strips: 160,
             nodes_v: 80,
             edge_depth: 2,
-            edge_iterations: 10,
+            edge_iterations: 6,
         }
     }
 }
