@@ -5,7 +5,6 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use caskdrop::deck::{builtin_example, load_deck};
-use caskdrop::dynamics::Model;
 use caskdrop::pipeline::{run_drop, DropOptions};
 use caskdrop::plot::{LinePlot, Series};
 use caskdrop::report::fd::inferred_note;
@@ -29,9 +28,9 @@ pub struct CompareArgs {
     /// Channel to compare (default: the CG fit when positions are known, else the first)
     #[arg(long)]
     pub channel: Option<String>,
-    /// Slapdown model: paper or planar
-    #[arg(long, default_value = "paper")]
-    pub model: String,
+    /// Slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
+    #[arg(long, value_enum, default_value = "paper")]
+    pub model: crate::ModelArg,
     /// Friction at the target: none, stick, mu=0.3
     #[arg(long, default_value = "none")]
     pub friction: String,
@@ -63,11 +62,7 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
     let mut opts = opts;
     opts.drop_height = Some(tested.drop_height);
     let o = DropOptions {
-        model: match args.model.as_str() {
-            "paper" => Model::Paper,
-            "planar" => Model::Planar,
-            m => anyhow::bail!("--model {m}: expected paper or planar"),
-        },
+        model: args.model.into(),
         friction: crate::parse_friction(&args.friction)?,
         ..DropOptions::default()
     };

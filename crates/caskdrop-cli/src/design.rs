@@ -2,43 +2,29 @@
 //! `caskdrop report` (the self-contained HTML report): argument parsing, progress bars and
 //! output files only; the work is in `caskdrop::design` and `caskdrop::report`.
 
+use crate::ModelArg;
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, HISTAR100_NAME};
 use caskdrop::design::tables::{
     attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
 };
 use caskdrop::design::{check_step, governing_attachment, DesignSpec, Envelope, McResult, Study};
-use caskdrop::dynamics::Model;
 use caskdrop::package::Package;
 use caskdrop::pipeline::DropOptions;
 use caskdrop::report::html::{report_html, ReportInput};
 use caskdrop::report::Table;
 use caskdrop::units::UnitSystem;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-/// Slapdown model.
-#[derive(Clone, Copy, ValueEnum)]
-pub enum ModelChoice {
-    /// the paper's three-step model (section 6)
-    Paper,
-    /// the planar 3-DOF rigid body
-    Planar,
-}
-
-/// Arguments of `caskdrop design`.
+/// The study options shared by `caskdrop design` and `caskdrop report`.
 #[derive(Args)]
-pub struct DesignArgs {
-    /// input deck (TOML); the built-in example when omitted
-    pub deck: Option<PathBuf>,
+pub struct StudyArgs {
     /// sweep step of the drop angle, deg (must divide 90)
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub theta_step: f64,
-    /// write every table (CSV and JSON) and envelope.json here
-    #[arg(long)]
-    pub out: Option<PathBuf>,
     /// also run a Monte Carlo study of this many drops (distributions from the deck's
     /// [design.monte_carlo] table)
     #[arg(long)]
@@ -46,9 +32,21 @@ pub struct DesignArgs {
     /// seed of the Monte Carlo study (same seed, same result, on any number of threads)
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// slapdown model
+    /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
     #[arg(long, value_enum, default_value = "paper")]
-    pub model: ModelChoice,
+    pub model: ModelArg,
+}
+
+/// Arguments of `caskdrop design`.
+#[derive(Args)]
+pub struct DesignArgs {
+    /// input deck (TOML); the built-in example when omitted
+    pub deck: Option<PathBuf>,
+    /// write every table (CSV and JSON) and envelope.json here
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub study: StudyArgs,
 }
 
 /// Arguments of `caskdrop report`.
@@ -59,18 +57,8 @@ pub struct ReportArgs {
     /// output folder: report.html, every table as CSV and JSON, every plot as SVG
     #[arg(long)]
     pub out: PathBuf,
-    /// sweep step of the drop angle, deg (must divide 90)
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub theta_step: f64,
-    /// include a Monte Carlo study of this many drops
-    #[arg(long)]
-    pub samples: Option<usize>,
-    /// seed of the Monte Carlo study
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// slapdown model
-    #[arg(long, value_enum, default_value = "paper")]
-    pub model: ModelChoice,
+    #[command(flatten)]
+    pub study: StudyArgs,
 }
 
 fn load(deck: &Option<PathBuf>) -> Result<(Package, DesignSpec, String)> {
@@ -114,12 +102,9 @@ fn bar(total: usize, what: &str) -> ProgressBar {
     pb
 }
 
-fn options(model: ModelChoice) -> DropOptions {
+fn options(model: ModelArg) -> DropOptions {
     DropOptions {
-        model: match model {
-            ModelChoice::Paper => Model::Paper,
-            ModelChoice::Planar => Model::Planar,
-        },
+        model: model.into(),
         ..DropOptions::default()
     }
 }
@@ -128,11 +113,9 @@ fn options(model: ModelChoice) -> DropOptions {
 fn compute(
     p: &Package,
     spec: &DesignSpec,
-    step: f64,
-    samples: Option<usize>,
-    seed: u64,
-    model: ModelChoice,
+    a: &StudyArgs,
 ) -> Result<(Study, Envelope, Option<McResult>)> {
+    let (step, samples, seed, model) = (a.theta_step, a.samples, a.seed, a.model);
     check_step(step)?;
     caskdrop::design::study::check_study(p, spec, step)?;
     if samples == Some(0) {
@@ -178,11 +161,11 @@ fn write_table(dir: &Path, name: &str, t: &Table) -> Result<()> {
 /// `caskdrop design`.
 pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<()> {
     let (p, spec, _) = load(&a.deck)?;
-    check_step(a.theta_step)?;
+    check_step(a.study.theta_step)?;
     if let Some(dir) = &a.out {
         prepare_out(dir)?;
     }
-    let (study, env, mc) = compute(&p, &spec, a.theta_step, a.samples, a.seed, a.model)?;
+    let (study, env, mc) = compute(&p, &spec, &a.study)?;
     let gov = governing_table(&study, &env, u);
     let tol = tolerance_table(&study, &env, u);
     println!("{}", gov.to_text());
@@ -225,15 +208,15 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<()> {
 /// `caskdrop report`.
 pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<()> {
     let (p, spec, source) = load(&a.deck)?;
-    check_step(a.theta_step)?;
+    check_step(a.study.theta_step)?;
     prepare_out(&a.out)?;
-    let (study, env, mc) = compute(&p, &spec, a.theta_step, a.samples, a.seed, a.model)?;
+    let (study, env, mc) = compute(&p, &spec, &a.study)?;
     let att = governing_attachment(&study, &env)?;
     // Table 1 of the paper against this deck (it needs the deck's geometry to fit the tests'
     // angles; otherwise the report says why it has no validation table)
     let validation = caskdrop::validation::tests_file::TestsFile::builtin()
         .and_then(|tests| {
-            caskdrop::validation::report::validate_with(&p, &tests, &options(a.model))
+            caskdrop::validation::report::validate_with(&p, &tests, &options(a.study.model))
         })
         .map(|r| vec![r.table()]);
     if let Err(e) = &validation {

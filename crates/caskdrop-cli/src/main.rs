@@ -131,10 +131,32 @@ enum Command {
     Report(design::ReportArgs),
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum ModelArg {
+/// The slapdown model, as every command takes it (`--model paper|planar`).
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModelArg {
+    /// the paper's three-step model (section 6)
     Paper,
+    /// the planar rigid-body model (3 degrees of freedom)
     Planar,
+}
+
+impl From<ModelArg> for Model {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Paper => Model::Paper,
+            ModelArg::Planar => Model::Planar,
+        }
+    }
+}
+
+impl ModelArg {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelArg::Paper => "paper",
+            ModelArg::Planar => "planar",
+        }
+    }
 }
 
 fn parse_friction(s: &str) -> Result<Friction> {
@@ -229,10 +251,7 @@ fn run(cli: Cli) -> Result<()> {
             let (p, _) = load(&deck, scale)?;
             let o = DropOptions {
                 friction: fr,
-                model: match model {
-                    ModelArg::Paper => Model::Paper,
-                    ModelArg::Planar => Model::Planar,
-                },
+                model: model.into(),
                 paper_carry_spin: paper_spin,
                 ..DropOptions::default()
             };

@@ -1,9 +1,9 @@
 //! `caskdrop validate` and `caskdrop calibrate`: argument parsing and output only; the work is
 //! `caskdrop::validation`.
 
+use crate::ModelArg;
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
-use caskdrop::dynamics::Model;
 use caskdrop::package::Package;
 use caskdrop::pipeline::DropOptions;
 use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
@@ -13,24 +13,6 @@ use caskdrop::validation::runner::AccelAt;
 use caskdrop::validation::tests_file::TestsFile;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
-
-/// Slapdown model.
-#[derive(Clone, Copy, ValueEnum)]
-pub enum ModelArg {
-    /// the paper's three-step model (section 6)
-    Paper,
-    /// the planar rigid-body model
-    Planar,
-}
-
-impl From<ModelArg> for Model {
-    fn from(m: ModelArg) -> Self {
-        match m {
-            ModelArg::Paper => Model::Paper,
-            ModelArg::Planar => Model::Planar,
-        }
-    }
-}
 
 /// Where the compared deceleration is read.
 #[derive(Clone, Copy, ValueEnum)]
@@ -254,10 +236,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
                 "Fitted with the {m} slapdown model, friction {f}{extra}; compare with: caskdrop validate {} --model {m} --friction {f}{extra}",
                 out.display(),
                 f = a.opts.friction,
-                m = match a.opts.model {
-                    ModelArg::Paper => "paper",
-                    ModelArg::Planar => "planar",
-                }
+                m = a.opts.model.name()
             ),
             "Fitted values (the rest of the deck is unchanged):".to_string(),
         ];
