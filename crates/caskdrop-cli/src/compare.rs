@@ -28,12 +28,8 @@ pub struct CompareArgs {
     /// Channel to compare (default: the CG fit when positions are known, else the first)
     #[arg(long)]
     pub channel: Option<String>,
-    /// Slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
-    #[arg(long, value_enum, default_value = "paper")]
-    pub model: crate::ModelArg,
-    /// Friction at the target: none, stick, mu=0.3
-    #[arg(long, default_value = "none")]
-    pub friction: String,
+    #[command(flatten)]
+    pub model: crate::ModelFlags,
     /// Write the overlay of measured and predicted deceleration (full size) to this SVG file
     #[arg(long)]
     pub svg: Option<PathBuf>,
@@ -62,8 +58,7 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
     let mut opts = opts;
     opts.drop_height = Some(tested.drop_height);
     let o = DropOptions {
-        model: args.model.into(),
-        friction: crate::parse_friction(&args.friction)?,
+        model: args.model.model()?,
         ..DropOptions::default()
     };
     let (r, _) = run_drop(&tested, args.theta, &o)?;

@@ -2,7 +2,7 @@
 //! `caskdrop report` (the self-contained HTML report): argument parsing, progress bars and
 //! output files only; the work is in `caskdrop::design` and `caskdrop::report`.
 
-use crate::ModelArg;
+use crate::ModelFlags;
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, HISTAR100_NAME};
 use caskdrop::design::tables::{
@@ -32,9 +32,8 @@ pub struct StudyArgs {
     /// seed of the Monte Carlo study (same seed, same result, on any number of threads)
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
-    #[arg(long, value_enum, default_value = "paper")]
-    pub model: ModelArg,
+    #[command(flatten)]
+    pub model: ModelFlags,
 }
 
 /// Arguments of `caskdrop design`.
@@ -102,11 +101,11 @@ fn bar(total: usize, what: &str) -> ProgressBar {
     pb
 }
 
-fn options(model: ModelArg) -> DropOptions {
-    DropOptions {
-        model: model.into(),
+fn options(model: &ModelFlags) -> Result<DropOptions> {
+    Ok(DropOptions {
+        model: model.model()?,
         ..DropOptions::default()
-    }
+    })
 }
 
 /// Validate, build the study (areas once), run the envelope and, if asked, the Monte Carlo.
@@ -115,7 +114,8 @@ fn compute(
     spec: &DesignSpec,
     a: &StudyArgs,
 ) -> Result<(Study, Envelope, Option<McResult>)> {
-    let (step, samples, seed, model) = (a.theta_step, a.samples, a.seed, a.model);
+    let (step, samples, seed) = (a.theta_step, a.samples, a.seed);
+    let opts = options(&a.model)?;
     check_step(step)?;
     caskdrop::design::study::check_study(p, spec, step)?;
     if samples == Some(0) {
@@ -128,7 +128,7 @@ fn compute(
     };
     spin.set_message("interpenetration areas and F-d curves (once per geometry)");
     spin.enable_steady_tick(std::time::Duration::from_millis(120));
-    let study = Study::new(p, spec, step, options(model))?;
+    let study = Study::new(p, spec, step, opts)?;
     spin.finish_and_clear();
     let pb = bar(study.planned_drops(), "envelope");
     let env = study.envelope(&|n| pb.inc(n as u64));
@@ -214,10 +214,9 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<()> {
     let att = governing_attachment(&study, &env)?;
     // Table 1 of the paper against this deck (it needs the deck's geometry to fit the tests'
     // angles; otherwise the report says why it has no validation table)
+    let opts = options(&a.study.model)?;
     let validation = caskdrop::validation::tests_file::TestsFile::builtin()
-        .and_then(|tests| {
-            caskdrop::validation::report::validate_with(&p, &tests, &options(a.study.model))
-        })
+        .and_then(|tests| caskdrop::validation::report::validate_with(&p, &tests, &opts))
         .map(|r| vec![r.table()]);
     if let Err(e) = &validation {
         eprintln!("note: no validation table in the report: {e}");

@@ -99,16 +99,8 @@ enum Command {
         /// replica scale (e.g. 0.25 for the paper's quarter-scale drop tests)
         #[arg(long, default_value_t = 1.0)]
         scale: f64,
-        /// friction at the target: none, stick (no-slip pivot, as the paper) or mu=0.3 (Coulomb)
-        #[arg(long, default_value = "none")]
-        friction: String,
-        /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
-        #[arg(long, value_enum, default_value = "paper")]
-        model: ModelArg,
-        /// paper model: start the rotation step with the spin the primary impact gave, instead
-        /// of the paper's literal zero angular velocity
-        #[arg(long)]
-        paper_spin: bool,
+        #[command(flatten)]
+        model: ModelFlags,
         /// write the time history (history.csv) and the summary (summary.csv, summary.json) here
         #[arg(long)]
         out: Option<PathBuf>,
@@ -131,22 +123,13 @@ enum Command {
     Report(design::ReportArgs),
 }
 
-/// The slapdown model, as every command takes it (`--model paper|planar`).
+/// The dynamic model, as every command takes it (`--model planar|paper`).
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ModelArg {
+    /// the planar rigid-body model (3 degrees of freedom, every angle, to rest)
+    Planar,
     /// the paper's three-step model (section 6)
     Paper,
-    /// the planar rigid-body model (3 degrees of freedom)
-    Planar,
-}
-
-impl From<ModelArg> for Model {
-    fn from(m: ModelArg) -> Self {
-        match m {
-            ModelArg::Paper => Model::Paper,
-            ModelArg::Planar => Model::Planar,
-        }
-    }
 }
 
 impl ModelArg {
@@ -156,6 +139,61 @@ impl ModelArg {
             ModelArg::Paper => "paper",
             ModelArg::Planar => "planar",
         }
+    }
+}
+
+/// The model flags every simulating command takes; each model's options travel with it.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelFlags {
+    /// dynamic model: planar (3-DOF rigid body, every angle, run to rest; the default) or
+    /// paper (the three-step model of section 6)
+    #[arg(long, value_enum, default_value = "planar")]
+    pub model: ModelArg,
+    /// planar model: friction at the target: none, stick (no slip while loaded, as the paper's
+    /// pivot) or mu=0.3 (Coulomb); default none
+    #[arg(long)]
+    pub friction: Option<String>,
+    /// paper model: step 1 also turns the package and step 2 starts with the spin it gave,
+    /// instead of the paper's literal zero angular velocity
+    #[arg(long)]
+    pub paper_spin: bool,
+}
+
+impl ModelFlags {
+    /// The model with its options; an option of the other model is an error.
+    pub fn model(&self) -> Result<Model> {
+        match self.model {
+            ModelArg::Planar => {
+                if self.paper_spin {
+                    bail!("--paper-spin applies to --model paper only (the planar model turns the package by itself)");
+                }
+                let friction = match &self.friction {
+                    Some(f) => parse_friction(f)?,
+                    None => Friction::None,
+                };
+                Ok(Model::Planar { friction })
+            }
+            ModelArg::Paper => {
+                if let Some(f) = &self.friction {
+                    bail!("--friction {f} applies to --model planar only (the paper model assumes a pivot that does not slide)");
+                }
+                Ok(Model::Paper {
+                    carry_spin: self.paper_spin,
+                })
+            }
+        }
+    }
+
+    /// The flags as text, to repeat on another command line.
+    pub fn text(&self) -> String {
+        let mut t = format!("--model {}", self.model.name());
+        if let Some(f) = &self.friction {
+            t.push_str(&format!(" --friction {f}"));
+        }
+        if self.paper_spin {
+            t.push_str(" --paper-spin");
+        }
+        t
     }
 }
 
@@ -242,22 +280,18 @@ fn run(cli: Cli) -> Result<()> {
             deck,
             theta,
             scale,
-            friction,
             model,
-            paper_spin,
             out,
         } => {
-            let fr = parse_friction(&friction)?;
+            let m = model.model()?;
             let (p, _) = load(&deck, scale)?;
             let o = DropOptions {
-                friction: fr,
-                model: model.into(),
-                paper_carry_spin: paper_spin,
+                model: m,
                 ..DropOptions::default()
             };
-            let (r, tables) = run_drop(&p, theta, &o)?;
-            let what = format!("{:?} model, friction {friction}", r.kind).to_lowercase();
-            let t = drop_table(&p, theta, &r, &tables, u, &what);
+            let (r, _) = run_drop(&p, theta, &o)?;
+            let what = caskdrop::validation::report::model_text(&m);
+            let t = drop_table(&p, theta, &r, u, &what);
             println!("{}", t.to_text());
             if let Some(dir) = out {
                 std::fs::create_dir_all(&dir)
@@ -270,7 +304,15 @@ fn run(cli: Cli) -> Result<()> {
                 write(&dir.join("summary.csv"), &t.to_csv())?;
                 write(
                     &dir.join("summary.json"),
-                    &serde_json::to_string_pretty(&r.impacts)?,
+                    &serde_json::to_string_pretty(&serde_json::json!({
+                        "theta_deg": theta,
+                        "model": m,
+                        "outcome": r.outcome,
+                        "impacts": r.impacts,
+                        "energy": r.energy,
+                        "events": r.events,
+                        "warnings": r.warnings,
+                    }))?,
                 )?;
                 println!("wrote {}, summary.csv, summary.json", hist.display());
             }

@@ -1,7 +1,7 @@
 //! `caskdrop validate` and `caskdrop calibrate`: argument parsing and output only; the work is
 //! `caskdrop::validation`.
 
-use crate::ModelArg;
+use crate::ModelFlags;
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
 use caskdrop::package::Package;
@@ -53,16 +53,8 @@ pub struct ValidateArgs {
 /// The model options shared by `validate` and `calibrate`.
 #[derive(Args)]
 pub struct ModelOpts {
-    /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
-    #[arg(long, value_enum, default_value = "paper")]
-    model: ModelArg,
-    /// friction at the target (planar model): none, stick (no-slip pivot, as the paper) or mu=0.3
-    #[arg(long, default_value = "none")]
-    friction: String,
-    /// paper model: carry the primary impact's angular impulse into the rotation step (instead of
-    /// the paper's literal d(phi)/dt = 0 at the start of step 2)
-    #[arg(long)]
-    paper_spin: bool,
+    #[command(flatten)]
+    model: ModelFlags,
     /// where the compared peak deceleration is read: cg (the CG) or impact-end (the end of the
     /// limiter crushing in that impact; equal to the CG's without rotation)
     #[arg(long, value_enum, default_value = "cg")]
@@ -135,9 +127,7 @@ pub fn run_validate(a: &ValidateArgs) -> Result<()> {
     let (p, _, _) = load_deck_text(&a.deck)?;
     let tests = load_tests(&a.tests)?;
     let o = DropOptions {
-        model: a.opts.model.into(),
-        friction: crate::parse_friction(&a.opts.friction)?,
-        paper_carry_spin: a.opts.paper_spin,
+        model: a.opts.model.model()?,
         ..DropOptions::default()
     };
     let rep = validate_at(&p, &tests, &o, a.opts.accel_at.into())?;
@@ -185,9 +175,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         ties: a.tie.clone(),
         weights: Weights::parse(&a.weights)?,
         cases: a.cases.clone(),
-        model: a.opts.model.into(),
-        friction: crate::parse_friction(&a.opts.friction)?,
-        paper_carry_spin: a.opts.paper_spin,
+        model: a.opts.model.model()?,
         accel_at: a.opts.accel_at.into(),
         ..CalibrationSpec::default()
     };
@@ -220,11 +208,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
             .collect();
         let extra = format!(
             "{}{}",
-            if a.opts.paper_spin {
-                " --paper-spin"
-            } else {
-                ""
-            },
+            a.opts.model.text(),
             match a.opts.accel_at {
                 AccelAtArg::Cg => "",
                 AccelAtArg::ImpactEnd => " --accel-at impact-end",
@@ -233,10 +217,9 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         let mut header = vec![
             format!("Calibrated from {name} by: {}", cmd.join(" ")),
             format!(
-                "Fitted with the {m} slapdown model, friction {f}{extra}; compare with: caskdrop validate {} --model {m} --friction {f}{extra}",
+                "Fitted with {}; compare with: caskdrop validate {} {extra}",
+                caskdrop::validation::report::model_text(&spec.model),
                 out.display(),
-                f = a.opts.friction,
-                m = a.opts.model.name()
             ),
             "Fitted values (the rest of the deck is unchanged):".to_string(),
         ];

@@ -3,7 +3,7 @@
 
 use crate::crush::table::{AreaTable, CrushTable};
 use crate::crush::{drop_angle, CrushError, CrushSettings};
-use crate::dynamics::{simulate, DropCase, DynamicsError, Friction, Model, Response, RigidPackage};
+use crate::dynamics::{simulate, DropCase, DynamicsError, Model, Response, RigidPackage};
 use crate::package::{End, Package};
 
 /// Why a drop could not be run.
@@ -20,9 +20,7 @@ pub enum DropError {
 /// Options of one drop beyond its angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DropOptions {
-    /// friction at the target (planar model)
-    pub friction: Friction,
-    /// slapdown model
+    /// the dynamic model with its options (the planar model by default)
     pub model: Model,
     /// integrator relative tolerance
     pub rtol: f64,
@@ -32,21 +30,20 @@ pub struct DropOptions {
     pub table_step: f64,
     /// static model resolution
     pub settings: CrushSettings,
-    /// paper model: start the rotation step with the angular momentum the primary impact gave
-    /// (instead of the paper's literal d(phi)/dt = 0)
-    pub paper_carry_spin: bool,
+    /// damping ratio of the unloading lines (planar model, [`DropCase::unloading_damping`])
+    pub unloading_damping: f64,
 }
 
 impl Default for DropOptions {
     fn default() -> Self {
+        let case = DropCase::new(0.0, 9.0);
         DropOptions {
-            friction: Friction::None,
-            model: Model::Paper,
+            model: Model::default(),
             rtol: 1e-8,
             gravity: true,
             table_step: 1f64.to_radians(),
             settings: CrushSettings::default(),
-            paper_carry_spin: false,
+            unloading_damping: case.unloading_damping,
         }
     }
 }
@@ -130,17 +127,21 @@ pub fn single_impact_angle(p: &Package) -> f64 {
     p.cg_over_corner(End::Top).theta_min
 }
 
-/// Own-angle range a drop at package angle `theta` (rad) can visit, for the tables: the primary
-/// rotates from theta towards and a little past the horizontal, the secondary mirrors it.
-pub fn table_range(theta: f64, single: f64) -> (f64, f64) {
+/// Own-angle range a drop at package angle `theta` (rad) can visit, for the tables. The planar
+/// model can turn the package any way (rebounds, tip-over past the vertical, where the folded
+/// own angles of [-89, 90] deg serve): the whole range. The paper model's single impacts stay at
+/// theta; its slapdown rotates the primary from theta towards and a little past the horizontal,
+/// the secondary mirrors it.
+pub fn table_range(theta: f64, single: f64, model: Model) -> (f64, f64) {
+    use std::f64::consts::FRAC_PI_2;
     let margin = 5f64.to_radians();
-    if theta >= single || theta == 0.0 {
-        (theta, theta)
-    } else {
-        (
-            (-theta - margin).max(-std::f64::consts::FRAC_PI_2),
-            (theta + margin).min(std::f64::consts::FRAC_PI_2),
-        )
+    match model {
+        Model::Planar { .. } => (-FRAC_PI_2, FRAC_PI_2),
+        Model::Paper { .. } if theta >= single || theta == 0.0 => (theta, theta),
+        Model::Paper { .. } => (
+            (-theta - margin).max(-FRAC_PI_2),
+            (theta + margin).min(FRAC_PI_2),
+        ),
     }
 }
 
@@ -150,11 +151,10 @@ pub fn drop_case(p: &Package, theta: f64, o: &DropOptions) -> DropCase {
         theta,
         height: p.drop_height,
         cg_over_corner: single_impact_angle(p),
-        friction: o.friction,
         model: o.model,
         rtol: o.rtol,
         gravity: o.gravity,
-        paper_carry_spin: o.paper_carry_spin,
+        unloading_damping: o.unloading_damping,
         ..DropCase::new(theta, p.drop_height)
     }
 }
@@ -166,7 +166,7 @@ pub fn run_drop(
     o: &DropOptions,
 ) -> Result<(Response, PackageTables), DropError> {
     let theta = drop_angle(theta_deg)?;
-    let (lo, hi) = table_range(theta, single_impact_angle(p));
+    let (lo, hi) = table_range(theta, single_impact_angle(p), o.model);
     let areas = PackageAreas::build(p, lo, hi, o.table_step, o.settings)?;
     let tables = areas.tables(p)?;
     let r = run_with_tables(p, theta, &tables, o)?;

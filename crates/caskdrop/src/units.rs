@@ -442,6 +442,20 @@ impl UnitSystem {
             UnitSystem::Si => "kJ",
         }
     }
+    /// Stiffness.
+    pub fn stiffness(self, n_per_m: f64) -> f64 {
+        match self {
+            UnitSystem::Us => n_per_m / (POUND_FORCE / INCH),
+            UnitSystem::Si => n_per_m / 1e3,
+        }
+    }
+    /// Label of [`UnitSystem::stiffness`].
+    pub fn stiffness_unit(self) -> &'static str {
+        match self {
+            UnitSystem::Us => "lbf/in",
+            UnitSystem::Si => "kN/m",
+        }
+    }
     /// Mass.
     pub fn mass(self, kg: f64) -> f64 {
         match self {

@@ -253,4 +253,72 @@ impl LimiterModel for CrushTable {
     fn unloading_stiffness(&self) -> f64 {
         self.unloading_stiffness
     }
+
+    /// U = lerp over theta of each curve's exact integral of its piecewise-linear force, so
+    /// that dU/dd is [`LimiterModel::static_force`] exactly.
+    fn crush_energy(&self, theta: f64, crush: f64) -> f64 {
+        if crush <= 0.0 {
+            return 0.0;
+        }
+        self.lerp(theta, |c| c.energy_at(crush))
+    }
+
+    /// dU/dtheta of the same interpolant: (U_{j+1} - U_j) / h on the interval holding theta
+    /// (the last interval at and past the table's end, the first before its start).
+    fn crush_energy_slope(&self, theta: f64, crush: f64) -> f64 {
+        let n = self.thetas.len();
+        if n < 2 || crush <= 0.0 {
+            return 0.0;
+        }
+        let h = (self.thetas[n - 1] - self.thetas[0]) / (n - 1) as f64;
+        let i = (((theta - self.thetas[0]) / h).floor().max(0.0) as usize).min(n - 2);
+        (self.curves[i + 1].energy_at(crush) - self.curves[i].energy_at(crush)) / h
+    }
+
+    fn force_tangent(&self, theta: f64, crush: f64) -> f64 {
+        self.lerp(theta, |c| c.tangent_at(crush))
+    }
+
+    /// The chord of the crush plane (depth S(theta) - d below the CG) through the envelope's
+    /// section in the plane of motion, {(x, r): 0 <= r <= R(x)}: the extremes of the horizontal
+    /// offset x cos(theta) - r sin(theta) over the part of the section below the plane, found on
+    /// its boundary (profile segments and the end faces to the axis).
+    fn footprint_extent(&self, theta: f64, crush: f64) -> (f64, f64) {
+        let o = Orientation::new(theta);
+        let level = self.support_depth(theta) - crush.max(0.0);
+        let prof = &self.envelope.profile;
+        let first = prof[0];
+        let last = prof[prof.len() - 1];
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        let mut take = |x: f64, r: f64| {
+            let u = x * o.cos - r * o.sin;
+            lo = lo.min(u);
+            hi = hi.max(u);
+        };
+        let pts = std::iter::once((first.0, 0.0))
+            .chain(prof.iter().copied())
+            .chain(std::iter::once((last.0, 0.0)));
+        let mut prev: Option<(f64, f64, f64)> = None;
+        for (s, r) in pts {
+            let x = s - self.cg_s;
+            let dep = x * o.sin + r * o.cos - level;
+            if dep >= 0.0 {
+                take(x, r);
+            }
+            if let Some((px, pr, pd)) = prev {
+                if (pd >= 0.0) != (dep >= 0.0) {
+                    let w = pd / (pd - dep);
+                    take(px + w * (x - px), pr + w * (r - pr));
+                }
+            }
+            prev = Some((x, r, dep));
+        }
+        if lo > hi {
+            let u = self.support_slope(theta);
+            (u, u)
+        } else {
+            (lo, hi)
+        }
+    }
 }

@@ -322,7 +322,7 @@ impl Study {
                     deg: th,
                     label: String::new(),
                 };
-                let dp = DesignPoint::from_response(0, &angle, &r, t, p.acceptance.peak_g);
+                let dp = DesignPoint::from_response(0, &angle, &r, p.acceptance.peak_g);
                 out.peak_g = dp.peak_g;
                 out.crush_ratio = dp.crush_ratio;
                 out.crush = dp

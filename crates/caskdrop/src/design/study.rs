@@ -5,7 +5,7 @@
 use super::cases::{apply_case, nominal_case, tolerance_cases, ToleranceCase};
 use super::spec::DesignSpec;
 use super::DesignError;
-use crate::dynamics::{Limiter, LimiterModel, Response, ResponseKind};
+use crate::dynamics::{ImpactKind, ImpactSummary, Limiter, Response, ResponseKind};
 use crate::package::{End, Package};
 use crate::pipeline::{
     run_with_tables, single_impact_angle, DropError, DropOptions, PackageAreas, PackageTables,
@@ -189,6 +189,8 @@ pub struct DesignPoint {
     pub primary: Option<ImpactResult>,
     /// the secondary impact of a slapdown
     pub secondary: Option<ImpactResult>,
+    /// later impacts (rebounds, reloads; in a side drop the second limiter's primary)
+    pub later: Vec<ImpactResult>,
     /// max over the impacts of the CG peak g
     pub peak_g: f64,
     /// max over the impacts of crush / available crush
@@ -197,46 +199,61 @@ pub struct DesignPoint {
     pub min_margin: f64,
     /// a limiter bottomed out
     pub bottoming: bool,
-    /// the drop could not be computed (counted as a failure, never skipped)
+    /// the drop could not be computed, or did not finish (counted as not passing, never
+    /// skipped)
     pub error: Option<String>,
+    /// the run finished (false: did not finish, neither pass nor fail of the criteria)
+    pub finished: bool,
     /// peak g within the limit, no bottoming, no error
     pub pass: bool,
 }
 
+impl ImpactResult {
+    /// The design view of one impact: crush against the available crush at the limiter's own
+    /// angle of its maximum crush, the smallest margin at the instantaneous angle during the
+    /// impact, bottoming from the dynamics.
+    pub fn from_summary(s: &ImpactSummary) -> ImpactResult {
+        ImpactResult {
+            limiter: format!("{:?}", s.limiter).to_lowercase(),
+            peak_g: s.peak_g,
+            crush: s.max_crush,
+            crush_ext: s.max_crush_ext,
+            crush_int: s.max_crush_int,
+            available: s.available_at_max,
+            margin: s.crush_margin,
+            duration: s.duration,
+            bottoming: s.bottoming.map(|b| b.crush),
+        }
+    }
+}
+
 impl DesignPoint {
     /// A point from a drop's response: for each impact the available crush at the limiter's own
-    /// contact angle, margin = available - crush, bottoming from the dynamics; peak g against
-    /// the acceptance limit (paper section 2, objectives i and iii).
+    /// angle of its maximum crush and the smallest crush margin at the instantaneous angle,
+    /// bottoming from the dynamics; peak g (contact force over weight at the CG) against the
+    /// acceptance limit (paper section 2, objectives i and iii). A run that did not finish
+    /// neither passes nor fails the criteria: it is recorded as did-not-finish (and so is not a
+    /// pass).
     pub fn from_response(
         case: usize,
         angle: &SweepAngle,
         r: &Response,
-        t: &PackageTables,
         limit_g: f64,
     ) -> DesignPoint {
-        let imp = |i: usize| {
-            r.impacts.get(i).map(|s| {
-                let (own, model): (f64, &dyn LimiterModel) = match s.limiter {
-                    Limiter::Bottom => (-s.theta_contact, t.bottom()),
-                    _ => (s.theta_contact, &t.top),
-                };
-                let available = model.available_crush(own);
-                ImpactResult {
-                    limiter: format!("{:?}", s.limiter).to_lowercase(),
-                    peak_g: s.peak_g,
-                    crush: s.max_crush,
-                    crush_ext: s.max_crush_ext,
-                    crush_int: s.max_crush_int,
-                    available,
-                    margin: available - s.max_crush,
-                    duration: s.duration,
-                    bottoming: s.bottoming.map(|b| b.crush),
-                }
-            })
-        };
-        let primary = imp(0);
-        let secondary = imp(1);
-        let all: Vec<&ImpactResult> = primary.iter().chain(secondary.iter()).collect();
+        let primary = r.primary().map(ImpactResult::from_summary);
+        let secondary = r.secondary().map(ImpactResult::from_summary);
+        let later: Vec<ImpactResult> = r
+            .impacts
+            .iter()
+            .skip(1)
+            .filter(|i| i.kind != ImpactKind::Secondary)
+            .map(ImpactResult::from_summary)
+            .collect();
+        let all: Vec<&ImpactResult> = primary
+            .iter()
+            .chain(secondary.iter())
+            .chain(later.iter())
+            .collect();
         let peak_g = all
             .iter()
             .map(|i| i.peak_g)
@@ -246,7 +263,7 @@ impl DesignPoint {
             .map(|i| i.crush / i.available)
             .fold(f64::NEG_INFINITY, f64::max);
         let min_margin = all.iter().map(|i| i.margin).fold(f64::INFINITY, f64::min);
-        let bottoming = all.iter().any(|i| i.bottoming.is_some() || i.margin <= 0.0);
+        let bottoming = all.iter().any(|i| i.bottoming.is_some());
         let kind = match r.kind {
             ResponseKind::SingleImpact
                 if r.impacts.first().map(|i| i.limiter) == Some(Limiter::Both) =>
@@ -254,21 +271,31 @@ impl DesignPoint {
                 "side drop"
             }
             ResponseKind::SingleImpact => "single impact",
-            _ => "slapdown",
+            ResponseKind::PaperSlapdown => "slapdown",
+            ResponseKind::Planar if secondary.is_some() => "slapdown",
+            ResponseKind::Planar if r.impacts.len() > 1 && angle.deg == 0.0 => "side drop",
+            ResponseKind::Planar => "single impact",
         };
+        let finished = r.outcome.finished();
         DesignPoint {
             case,
             theta_deg: angle.deg,
             angle_label: angle.label.clone(),
             kind: kind.into(),
-            pass: peak_g <= limit_g && !bottoming && !all.is_empty(),
+            pass: finished && peak_g <= limit_g && !bottoming && !all.is_empty(),
             primary,
             secondary,
+            later,
             peak_g,
             crush_ratio,
             min_margin,
             bottoming,
-            error: None,
+            error: if finished {
+                None
+            } else {
+                Some(format!("did not finish: {:?}", r.outcome))
+            },
+            finished,
         }
     }
 
@@ -281,11 +308,13 @@ impl DesignPoint {
             kind: "error".into(),
             primary: None,
             secondary: None,
+            later: Vec::new(),
             peak_g: f64::NAN,
             crush_ratio: f64::NAN,
             min_margin: f64::NAN,
             bottoming: false,
             error: Some(error),
+            finished: false,
             pass: false,
         }
     }
@@ -460,9 +489,15 @@ impl Study {
             )));
         }
         let single = single_impact_angle(p);
-        // the grid: whole multiples of the step from below -(single + 5 deg) up to 90 deg
+        // the grid: whole multiples of the step from below -(single + 5 deg) up to 90 deg (the
+        // planar model: from -90 deg, it can turn the package any way)
         let half = std::f64::consts::FRAC_PI_2;
-        let lo_needed = -(single + 5f64.to_radians()).min(half);
+        let planar = matches!(options.model, crate::dynamics::Model::Planar { .. });
+        let lo_needed = if planar {
+            -half
+        } else {
+            -(single + 5f64.to_radians()).min(half)
+        };
         let k_lo = (lo_needed / step).floor();
         let lo = (k_lo * step).max(-half);
         let hi = half;
@@ -471,7 +506,9 @@ impl Study {
         let exact_angles: Vec<f64> = angles
             .iter()
             .map(|a| a.deg.to_radians())
-            .filter(|&th| th >= single && !on_grid(th))
+            // exact single curves serve the paper model's single impacts only: the planar model
+            // needs the whole grid at every angle
+            .filter(|&th| !planar && th >= single && !on_grid(th))
             .collect();
         let exact = exact_angles
             .par_iter()
@@ -567,7 +604,7 @@ impl Study {
             .and_then(|p| {
                 let t = self.sets[case.strength_set].for_angle(theta);
                 run_with_tables(&p, theta, t, &self.options)
-                    .map(|r| DesignPoint::from_response(ci, angle, &r, t, limit))
+                    .map(|r| DesignPoint::from_response(ci, angle, &r, limit))
                     .map_err(|e| e.to_string())
             });
         result.unwrap_or_else(|msg| DesignPoint::failed(ci, angle, msg))

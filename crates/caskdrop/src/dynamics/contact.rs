@@ -3,7 +3,9 @@
 //!
 //! * loading (crush d >= d_max, crush rate v > 0): F = z(theta, d, v) f(theta, d);
 //! * below the maximum: F = F_max - k_u (d_max - d), clipped at 0, where F_max = z(0) f(d_max)
-//!   is frozen at the turn-around (continuous there because z(v = 0) = z(0));
+//!   is frozen at the turn-around (continuous there because z(v = 0) = z(0)), and k_u is the
+//!   deck's unloading stiffness or, where the curve is stiffer (lock-up), the curve's tangent
+//!   z(0) f'(d_max): the line never returns more energy than the curve stored;
 //! * reloading past d_max returns to the plastic curve.
 //!
 //! The phase changes are events located by the integrator; this type only evaluates the force
@@ -22,9 +24,6 @@ pub(crate) enum Phase {
     Plastic,
     /// on the elastic line below the maximum crush (also: not yet touched, d_max = 0)
     Elastic,
-    /// rigid unloading line (k_u infinite) pressed at d_max: the force is a reaction that keeps
-    /// d = d_max, between 0 and the plastic force (planar model only; solved there)
-    Held,
 }
 
 /// Plastic memory of one contact.
@@ -36,8 +35,11 @@ pub(crate) struct Contact {
     pub d_max: f64,
     /// force at the last turn-around, z(0) f(d_max) (N)
     pub f_max: f64,
-    /// unloading stiffness k_u (N/m), may be infinite (rigid unloading)
+    /// unloading stiffness k_u (N/m) of the current line, may be infinite (rigid unloading):
+    /// the deck's, or the curve's tangent at the last turn if that is stiffer
     pub k_u: f64,
+    /// the deck's unloading stiffness (N/m)
+    pub k_deck: f64,
 }
 
 /// Event kinds of a contact, in the order [`Contact::events`] writes them.
@@ -62,6 +64,7 @@ impl Contact {
             d_max: 0.0,
             f_max: 0.0,
             k_u,
+            k_deck: k_u,
         }
     }
 
@@ -72,6 +75,7 @@ impl Contact {
             d_max: 0.0,
             f_max: 0.0,
             k_u,
+            k_deck: k_u,
         }
     }
 
@@ -97,7 +101,6 @@ impl Contact {
                 }
             }
             Phase::Elastic => self.elastic_force(d),
-            Phase::Held => self.f_max,
         }
     }
 
@@ -136,7 +139,6 @@ impl Contact {
     pub fn active_events(&self) -> &'static [ContactEvent] {
         match self.phase {
             Phase::Plastic => &[ContactEvent::Turn],
-            Phase::Held => &[],
             Phase::Elastic => {
                 if self.d_sep() < self.d_max {
                     &[
@@ -165,8 +167,15 @@ impl Contact {
         match kind {
             ContactEvent::Turn => {
                 self.d_max = self.d_max.max(d);
-                self.f_max = lim.dynamic_factor(theta, self.d_max, 0.0)
-                    * lim.static_force(theta, self.d_max);
+                let z0 = lim.dynamic_factor(theta, self.d_max, 0.0);
+                self.f_max = z0 * lim.static_force(theta, self.d_max);
+                // never softer than the curve: a softer line would return more than it stored
+                let tangent = z0 * lim.force_tangent(theta, self.d_max);
+                self.k_u = if tangent > self.k_deck {
+                    tangent
+                } else {
+                    self.k_deck
+                };
                 self.phase = Phase::Elastic;
             }
             ContactEvent::Reload => {

@@ -7,7 +7,7 @@
 //! there with the new phase.
 //!
 //! ```
-//! use caskdrop::dynamics::{simulate, DropCase, LimiterModel, RigidPackage};
+//! use caskdrop::dynamics::{simulate, DropCase, LimiterModel, Model, RigidPackage};
 //! /// A flat-faced limiter resisting with a constant force of 60 M g.
 //! struct Flat;
 //! impl LimiterModel for Flat {
@@ -22,9 +22,11 @@
 //!     fn unloading_stiffness(&self) -> f64 { f64::INFINITY }
 //! }
 //! let pkg = RigidPackage { mass: 1000.0, inertia_cg: 1500.0, top_end_x: 2.0, bottom_end_x: -2.0 };
-//! let case = DropCase::new(std::f64::consts::FRAC_PI_2, 9.0); // end drop on the top limiter
+//! let mut case = DropCase::new(std::f64::consts::FRAC_PI_2, 9.0); // end drop on the top limiter
+//! case.model = Model::PAPER; // the 1-degree-of-freedom single impact
 //! let r = simulate(&pkg, &Flat, &Flat, &case).unwrap();
-//! assert!((r.impacts[0].peak_g - 59.0).abs() < 1e-6); // 60 g of force less 1 g of weight
+//! // the deceleration an accelerometer reads: contact force over weight
+//! assert!((r.impacts[0].peak_g - 60.0).abs() < 1e-6);
 //! ```
 
 // Index loops over the fixed-size state and constraint arrays mirror the equations (row i,
@@ -33,6 +35,7 @@
 
 mod case;
 mod contact;
+mod face;
 mod limiter_model;
 mod multiplier;
 mod ode;
@@ -48,17 +51,19 @@ pub use ode::OdeError;
 pub use paper::paper_slapdown;
 pub use planar::planar_drop;
 pub use response::{
-    Bottoming, EndReason, EnergyBalance, HistoryRow, ImpactSummary, Limiter, Response, ResponseKind,
+    Bottoming, EndReason, EnergyBalance, EventRecord, HistoryRow, ImpactKind, ImpactSummary,
+    Limiter, Outcome, Response, ResponseKind, Warning, ENERGY_TOLERANCE, RESTITUTION_WARNING,
 };
 pub use single::{single_impact, Striker};
 
-/// Simulate one drop, choosing the model from the angle (paper section 2 and 6):
+/// Simulate one drop (paper section 6):
 ///
-/// * |theta| >= `case.cg_over_corner`: single impact on the lower end's limiter
-///   (M D'' = M g - z f(D)), own angle |theta|;
-/// * theta = 0: side drop, both limiters strike together (forces summed), own angle 0;
-/// * otherwise a slapdown: [`paper_slapdown`] for [`Model::Paper`], [`planar_drop`] for
-///   [`Model::Planar`].
+/// * [`Model::Planar`] (the default): the planar rigid-body model at every angle, from the first
+///   contact to rest ([`planar_drop`]);
+/// * [`Model::Paper`]: |theta| >= `case.cg_over_corner`: single impact on the lower end's limiter
+///   (M D'' = M g - z f(D)), own angle |theta|; theta = 0: side drop, both limiters strike
+///   together (forces summed), own angle 0; otherwise the paper's three-step slapdown
+///   ([`paper_slapdown`]).
 ///
 /// The top limiter is the lower one (primary) for theta > 0, the bottom one for theta < 0.
 pub fn simulate(
@@ -69,6 +74,9 @@ pub fn simulate(
 ) -> Result<Response, DynamicsError> {
     package.validate()?;
     case.validate()?;
+    if let Model::Planar { .. } = case.model {
+        return planar_drop(package, top, bottom, case);
+    }
     let th = case.theta;
     if th.abs() >= case.cg_over_corner {
         let (lim, label) = if th > 0.0 {
@@ -102,9 +110,6 @@ pub fn simulate(
             case,
         )
     } else {
-        match case.model {
-            Model::Paper => paper_slapdown(package, top, bottom, case),
-            Model::Planar => planar_drop(package, top, bottom, case),
-        }
+        paper_slapdown(package, top, bottom, case)
     }
 }

@@ -102,6 +102,9 @@ pub(crate) struct Segment<const N: usize> {
     pub y: [f64; N],
     /// why it ended
     pub end: End,
+    /// other events located at the same time as the ending one (within 1e-10 s): they happen
+    /// together (a symmetric side drop's two limiters) and are handled together
+    pub also: Vec<usize>,
     /// step length to try on restart
     pub h_next: f64,
 }
@@ -322,6 +325,7 @@ pub(crate) fn integrate<S: OdeSystem<N>, const N: usize>(
                 y,
                 end: End::TimeLimit,
                 h_next: h,
+                also: Vec::new(),
             });
         }
         let last = t + h >= t_end;
@@ -350,16 +354,24 @@ pub(crate) fn integrate<S: OdeSystem<N>, const N: usize>(
         };
         let t1 = if last { t_end } else { t + hh };
         sys.events(t1, &y1, &mut g1[..ne]);
-        // earliest triggered event
+        // earliest triggered event, and any located at the same time
         let mut best: Option<(usize, f64)> = None;
+        let mut located = [f64::INFINITY; MAX_EVENTS];
         for i in 0..ne {
             if crossed(sys.direction(i), g0[i], g1[i]) {
                 let tr = locate(sys, &step, i, t, g0[i], t1, g1[i]);
+                located[i] = tr;
                 if best.is_none_or(|(_, tb)| tr < tb) {
                     best = Some((i, tr));
                 }
             }
         }
+        let also: Vec<usize> = match best {
+            Some((b, tb)) => (0..ne)
+                .filter(|&i| i != b && (located[i] - tb).abs() <= 1e-10)
+                .collect(),
+            None => Vec::new(),
+        };
         if let Some((i, te)) = best {
             let he = te - t;
             let (ye, rce) = if he > 0.0 {
@@ -390,6 +402,7 @@ pub(crate) fn integrate<S: OdeSystem<N>, const N: usize>(
                 y: ye,
                 end: End::Event(i),
                 h_next: hh,
+                also,
             });
         }
         steps.push(step);
@@ -411,6 +424,7 @@ pub(crate) fn integrate<S: OdeSystem<N>, const N: usize>(
                 y,
                 end: End::TimeLimit,
                 h_next: h,
+                also: Vec::new(),
             });
         }
     }

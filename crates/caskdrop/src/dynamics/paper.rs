@@ -5,13 +5,16 @@
 //!    *Interpretation*: the paper says the package "decelerates and then begins to overturn" and
 //!    starts step 2 with d(phi)/dt = 0; we end step 1 when the vertical velocity is zero. The
 //!    elastic energy then stored in the primary limiter, z_1(0) f_1(D_max)^2 / (2 k_u), is not
-//!    carried into step 2 (reported as `transition_loss`): the primary limiter springs back to
-//!    zero force and is reloaded in step 3 only if the package moves down again.
+//!    carried into step 2 (the energy line's `transition` term names it): the primary limiter
+//!    springs back to zero force and is reloaded in step 3 only if the package moves down again.
 //! 2. **Rotation about the pivot**: I_p phi'' = -M g R cos(phi) with phi(0) = theta,
-//!    phi'(0) = 0 (option [`DropCase::paper_carry_spin`]: phi'(0) = -H / I_p, H the angular
-//!    impulse of the primary force about the CG in step 1 — the "overturning couple" the paper
-//!    names but its initial condition drops; the energy so added is counted as a negative
-//!    `transition_loss`). The pivot is the primary limiter's first contact point (a body point,
+//!    phi'(0) = 0. Option `carry_spin` of [`Model::Paper`](super::Model::Paper): the primary's
+//!    force also turns the package about its CG in step 1 (the "overturning couple" the paper
+//!    names but its initial condition drops; step 1 then runs the 1-DOF model with spin, which
+//!    conserves energy), and step 2 starts with the angular momentum about the pivot
+//!    conserved through the pivot's catch, w_p = (I_cg w - M s v) / I_p (w the own-angle rate
+//!    and v the CG's downward speed at the end of step 1, s the pivot's horizontal offset); the
+//!    kinetic energy the catch takes is part of `transition`. The pivot is the primary limiter's first contact point (a body point,
 //!    which has moved down by D_max during step 1) and does not slide. *Interpretation*:
 //!    M g R cos(phi) is the moment of gravity about the pivot, R cos(phi) being the horizontal
 //!    distance from the pivot to the CG; we compute that distance exactly from the pivot's body
@@ -42,8 +45,10 @@ use super::case::{DropCase, DynamicsError, RigidPackage};
 use super::contact::{event_direction, Contact, ContactEvent, Phase};
 use super::ode::{integrate, max_over, Direction, End, OdeSystem, Options, Step, MAX_EVENTS};
 use super::response::{
-    Bottoming, EndReason, EnergyBalance, HistoryRow, ImpactSummary, Limiter, Response, ResponseKind,
+    Bottoming, EndReason, EnergyBalance, EventRecord, HistoryRow, ImpactKind, ImpactSummary,
+    Limiter, Outcome, Response, ResponseKind, Warning,
 };
+use super::face::View;
 use super::single::{check_model, run, Striker, MAX_PHASES};
 use super::LimiterModel;
 use crate::units::G0;
@@ -109,18 +114,21 @@ impl Rot<'_> {
         // primary: crush from the pivot's sinking
         d[0] = self.d1_base + del;
         dd[0] = deld;
-        // secondary: geometric approach
+        // secondary: geometric approach of its lowest point; while it crushes, its force acts
+        // at the line of action of the crush-energy potential (work-conjugate, as the planar
+        // model) and its crush rate is the approach rate there
         let th2 = self.sgn[1] * phi;
-        d[1] = self.lims[1].support_depth(th2) - yc;
-        dd[1] = self.sgn[1] * self.lims[1].support_slope(th2) * om - vyc;
-        let mut h2 = self.sgn[1] * self.lims[1].support_slope(th2);
+        let view = View { lim: self.lims[1] };
+        d[1] = view.support(th2) - yc;
+        let mut h2 = self.sgn[1] * view.slope(th2);
+        if self.step3 && self.contacts[1].phase == Phase::Plastic {
+            h2 = self.sgn[1] * view.crushing(th2, d[1]).arm;
+        }
+        dd[1] = h2 * om - vyc;
         if self.step3 {
             let th1 = self.sgn[0] * phi;
             f[0] = self.contacts[0].force(self.lims[0], th1, d[0], dd[0]);
             f[1] = self.contacts[1].force(self.lims[1], th2, d[1], dd[1]);
-            if f[1] > 0.0 {
-                h2 = self.sgn[1] * self.lims[1].contact_arm(th2, d[1].max(0.0));
-            }
         }
         let m = self.pkg.mass;
         // I_p phi'' = -M g (r_x) - (h2 - r_x) F_2  (CCW moments about the pivot, phi clockwise)
@@ -215,7 +223,6 @@ fn build_table(step3: bool, contacts: &[Contact; 2], bottomed: [bool; 2]) -> Vec
     if contacts[1].phase == Phase::Elastic && contacts[1].f_max > 0.0 {
         t.push(Ev::Rest);
     }
-    t.truncate(MAX_EVENTS);
     t
 }
 
@@ -252,7 +259,18 @@ pub fn paper_slapdown(
     let e0 = 0.5 * m * v0 * v0;
     let ends = [pkg.top_end_x, pkg.bottom_end_x];
 
-    // ---- step 1: primary crush, 1 degree of freedom
+    let carry_spin = match case.model {
+        super::Model::Paper { carry_spin } => carry_spin,
+        super::Model::Planar { .. } => {
+            return Err(DynamicsError::Invalid {
+                name: "model",
+                value: f64::NAN,
+                must: "the paper model for paper_slapdown",
+            })
+        }
+    };
+
+    // ---- step 1: primary crush, 1 degree of freedom (with spin: 2)
     let s1 = run(
         m,
         &[Striker {
@@ -262,6 +280,7 @@ pub fn paper_slapdown(
         lab[0],
         case,
         true,
+        carry_spin.then_some(pkg.inertia_cg),
     )?;
     let mut history = s1.response.history.clone();
     for r in history.iter_mut() {
@@ -276,21 +295,27 @@ pub fn paper_slapdown(
     let mut rhs = s1.response.rhs_evaluations;
     let mut prim = s1.response.impacts[0].clone();
     let step1_energy = s1.response.energy;
+    let step1_drop = s1.drop;
     let c1 = s1.contacts[0];
     let d1max = s1.d.max(c1.d_max);
-    let transition_loss = step1_energy.elastic;
+    let mut events = s1.response.events.clone();
+    let warnings = s1.response.warnings.clone();
     let mut t = s1.t;
     if prim.end != EndReason::StepEnd {
         // bottomed, or no maximum before the time limit: return step 1 alone
         if prim.end != EndReason::Bottomed {
-            prim.end = EndReason::TimeLimit;
+            prim.end = EndReason::DidNotFinish;
         }
+        step1_energy.check()?;
         return Ok(Response {
             kind: ResponseKind::PaperSlapdown,
             history,
             impacts: vec![prim],
             energy: step1_energy,
             rhs_evaluations: rhs,
+            outcome: s1.response.outcome,
+            events,
+            warnings,
         });
     }
 
@@ -319,7 +344,7 @@ pub fn paper_slapdown(
         contacts,
         step3,
         pivot,
-        pivot_y: -d1max,
+        pivot_y: -step1_drop,
         d1_base,
         ip,
         g,
@@ -328,15 +353,21 @@ pub fn paper_slapdown(
         scale,
         count: Cell::new(0),
     };
-    // step 2 starts at rest (paper), or with the angular momentum about the pivot that the
-    // primary force gave about the CG: L_p = I_cg omega + M r x v_cg = H (v_cg = 0 at the
-    // end of step 1), so phi'(0) = -sgn H / I_p (a force at a positive arm lifts its end)
-    let om0 = if case.paper_carry_spin {
-        -sgn[0] * s1.angular_impulse / ip
+    // step 2 starts at rest (paper), or with the angular momentum about the pivot conserved
+    // through its catch: w_p = (I_cg w - M s v) / I_p, phi' = sgn w_p
+    let wp = if carry_spin {
+        (pkg.inertia_cg * s1.w - m * lp.support_slope(thp) * s1.v_cg) / ip
     } else {
         0.0
     };
-    let spin_energy = 0.5 * ip * om0 * om0;
+    let om0 = sgn[0] * wp;
+    let ke1 = 0.5 * m * s1.v_cg * s1.v_cg + 0.5 * pkg.inertia_cg * s1.w * s1.w;
+    let transition = step1_energy.elastic + ke1 - 0.5 * ip * om0 * om0;
+    events.push(EventRecord {
+        t,
+        kind: "paper step 2 (rotation about the pivot)".into(),
+        limiter: Some(lab[0]),
+    });
     let mut y = [th0, om0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let mut opt = Options {
         rtol: case.rtol,
@@ -344,29 +375,13 @@ pub fn paper_slapdown(
         h_init: 0.0,
         max_steps: 500_000,
     };
-    let mut sec = ImpactSummary {
-        limiter: lab[1],
-        t_contact: f64::NAN,
-        theta_contact: f64::NAN,
-        peak_g: f64::NEG_INFINITY,
-        peak_decel: f64::NEG_INFINITY,
-        t_peak: f64::NAN,
-        peak_g_top_end: f64::NEG_INFINITY,
-        peak_g_bottom_end: f64::NEG_INFINITY,
-        max_crush: 0.0,
-        max_crush_ext: 0.0,
-        max_crush_int: 0.0,
-        duration: 0.0,
-        end: EndReason::TimeLimit,
-        contact_velocity: f64::NAN,
-        angular_velocity: f64::NAN,
-        rebound_velocity: None,
-        bottoming: None,
-    };
+    let mut sec = ImpactSummary::start(lab[1], ImpactKind::Secondary, f64::NAN, f64::NAN);
+    sec.peak_g = f64::NEG_INFINITY;
     let mut theta_at_max = sgn[1] * th0;
     let mut prim_max = d1max;
     let y0c = sp;
     let last;
+    let outcome;
     let t_end = case.t_max;
     let mut phases = 0;
     // the model's step 1 has the primary limiter alone take the drop; if the secondary end is
@@ -388,7 +403,20 @@ pub fn paper_slapdown(
             return Err(DynamicsError::TooManyPhases(MAX_PHASES));
         }
         let sys = make(step3, contacts, bottomed);
-        let seg = integrate(&sys, t, y, t_end, &opt)?;
+        if sys.table.len() > MAX_EVENTS {
+            return Err(DynamicsError::TooManyEvents(sys.table.len(), MAX_EVENTS));
+        }
+        let seg = match integrate(&sys, t, y, t_end, &opt) {
+            Ok(s) => s,
+            Err(super::ode::OdeError::TooManySteps(..)) => {
+                outcome = Outcome::DidNotFinish {
+                    reason: format!("the step budget ran out at t = {t:.4} s"),
+                };
+                last = sys;
+                break;
+            }
+            Err(e) => return Err(e.into()),
+        };
         rhs += sys.count.get();
         for s in &seg.steps {
             let ys = s.eval(s.t1());
@@ -418,13 +446,22 @@ pub fn paper_slapdown(
         }
         let ev = match seg.end {
             End::TimeLimit => {
+                outcome = Outcome::DidNotFinish {
+                    reason: format!("the time limit of {} s was reached", case.t_max),
+                };
                 last = sys;
                 break;
             }
             End::Event(j) => sys.table[j],
         };
+        let record = |kind: &str, i: usize| EventRecord {
+            t,
+            kind: kind.to_string(),
+            limiter: Some(lab[i]),
+        };
         match ev {
             Ev::SecondaryContact => {
+                events.push(record("contact (paper step 3)", 1));
                 step3 = true;
                 contacts[1] = Contact::loading(ls.unloading_stiffness());
                 sec.t_contact = t;
@@ -436,11 +473,21 @@ pub fn paper_slapdown(
                 let th = sgn[i] * y[0];
                 let lim = if i == 0 { lp } else { ls };
                 contacts[i].apply(kind, lim, th, k.d[i]);
+                events.push(record(
+                    match kind {
+                        ContactEvent::Turn => "turn",
+                        ContactEvent::Reload => "reload",
+                        ContactEvent::Separate => "separation",
+                        ContactEvent::Recontact => "contact",
+                    },
+                    i,
+                ));
                 let separated = kind == ContactEvent::Separate
                     || (kind == ContactEvent::Turn && contacts[i].rigid());
                 if i == 1 && separated {
                     sec.end = EndReason::Separation;
                     sec.rebound_velocity = Some(-k.dd[1]);
+                    outcome = Outcome::ImpactOver;
                     last = make(step3, contacts, bottomed);
                     break;
                 }
@@ -457,11 +504,14 @@ pub fn paper_slapdown(
                     prim.bottoming = b;
                 }
                 sec.end = EndReason::Bottomed;
+                events.push(record("bottoming", i));
+                outcome = Outcome::Bottomed;
                 last = make(step3, contacts, bottomed);
                 break;
             }
             Ev::Rest => {
                 sec.end = EndReason::Rest;
+                outcome = Outcome::ImpactOver;
                 last = make(step3, contacts, bottomed);
                 break;
             }
@@ -471,15 +521,27 @@ pub fn paper_slapdown(
     let k = sys.kin(&y);
     let mut impacts = Vec::new();
     prim.max_crush = prim_max;
+    prim.crush_margin = ap - prim_max;
     let (e1, i1) = lp.crush_split(thp, prim_max);
     prim.max_crush_ext = e1;
     prim.max_crush_int = i1;
     impacts.push(prim);
     if sec.t_contact.is_finite() {
         sec.duration = t - sec.t_contact;
+        let view = View { lim: ls };
+        sec.theta_at_max = theta_at_max;
+        sec.available_at_max = view.available(theta_at_max);
+        sec.crush_margin = sec.available_at_max - sec.max_crush;
         let (e2, i2) = ls.crush_split(theta_at_max, sec.max_crush);
         sec.max_crush_ext = e2;
         sec.max_crush_int = i2;
+        sec.restitution = sec
+            .rebound_velocity
+            .filter(|_| sec.contact_velocity > 0.0)
+            .map(|r| r / sec.contact_velocity);
+        if !outcome.finished() {
+            sec.end = EndReason::DidNotFinish;
+        }
         impacts.push(sec);
     }
     let elastic = sys.contacts[0].elastic_energy(k.f[0]) + sys.contacts[1].elastic_energy(k.f[1]);
@@ -490,23 +552,50 @@ pub fn paper_slapdown(
         elastic,
         kinetic: 0.5 * ip * y[1] * y[1] + 0.5 * m * y[3] * y[3],
         potential_change: m * g * (k.yc - y0c),
-        arm_mismatch: y[6] - absorbed3,
-        transition_loss: transition_loss - spin_energy,
+        transition,
         ..Default::default()
     }
     .close();
+    energy.check()?;
+    let mut warnings = warnings;
+    for (c, l) in sys.contacts.iter().zip(lab) {
+        if c.k_u > c.k_deck
+            && !warnings
+                .iter()
+                .any(|w| matches!(w, Warning::UnloadingStiffened { limiter, .. } if *limiter == l))
+        {
+            warnings.push(Warning::UnloadingStiffened {
+                limiter: l,
+                deck: c.k_deck,
+                used: c.k_u,
+            });
+        }
+    }
     Ok(Response {
         kind: ResponseKind::PaperSlapdown,
         history,
         impacts,
         energy,
         rhs_evaluations: rhs,
+        outcome,
+        events,
+        warnings,
     })
 }
 
 fn update_peaks(sec: &mut ImpactSummary, sys: &Rot<'_>, steps: &[Step<7>], ends: [f64; 2]) {
+    let m = sys.pkg.mass;
     for j in 0..3 {
-        if let Some((t, _, a)) = max_over(steps, |_, yy| sys.vertical_acc(yy, ends)[j]) {
+        // the readings: CG = contact force over the weight; ends = vertical acceleration + g
+        let q = |yy: &[f64; 7]| {
+            if j == 0 {
+                let k = sys.kin(yy);
+                (k.f[0] + k.f[1]) / m
+            } else {
+                sys.vertical_acc(yy, ends)[j] + sys.g
+            }
+        };
+        if let Some((t, _, a)) = max_over(steps, |_, yy| q(yy)) {
             match j {
                 0 => {
                     if a > sec.peak_decel {
@@ -541,6 +630,7 @@ fn row(sys: &Rot<'_>, t: f64, y: &[f64; 7], sgn: [f64; 2], xp: f64, y0c: f64) ->
         vy: k.vyc,
         ax_g: ax / G0,
         ay_g: acc[0] / G0,
+        reading_g: (k.f[0] + k.f[1]) / (sys.pkg.mass * G0),
         phi: y[0],
         omega: om,
         alpha: k.phidd,

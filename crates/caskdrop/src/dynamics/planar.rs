@@ -1,48 +1,89 @@
-//! General planar rigid-body drop model (3 degrees of freedom, in the manner of Sandia's SLAP).
+//! General planar rigid-body drop model (3 degrees of freedom, in the manner of Sandia's SLAP),
+//! at every angle, from the first contact until the package is at rest on the target (or, with
+//! no gravity, moves away for good).
 //!
 //! World frame: X horizontal, Y vertical up (CG height above the target), phi the axis angle
-//! (positive with the top end lower, i.e. clockwise). A body point at body offset (x, y) (the
-//! offset at phi = 0) sits at world offset r = R(phi) (x, y) = (x cos phi + y sin phi,
-//! -x sin phi + y cos phi) from the CG; its velocity is v = (X' + phi' r_y, Y' - phi' r_x) and
-//! its acceleration a = (X'' + phi'' r_y - phi'^2 r_x, Y'' - phi'' r_x - phi'^2 r_y)
-//! (a = a_cg + alpha x r - omega^2 r with the counter-clockwise rate -phi').
+//! (positive with the top end lower, i.e. clockwise). A body point at world offset r from the CG
+//! moves with v = (X' + phi' r_y, Y' - phi' r_x), so a force (F_x, F_y) at r has the
+//! generalised moment F_x r_y - F_y r_x. Limiter i (0 = top, own angle theta_0 = phi; 1 =
+//! bottom, theta_1 = -phi) pushes up with F_i at the world horizontal offset h_i = sigma_i a_i
+//! (sigma = +1, -1; a_i its line of action in its own frame, [`super::face`]); friction T acts
+//! horizontally at the target plane (r_y = -Y):
 //!
-//! Limiter i (0 = top, own angle phi; 1 = bottom, own angle -phi) touches with approach
-//! D_i = support_depth_i(own angle) - Y, approach rate D_i' = s_i phi' - Y' (s_0 = S_0'(phi),
-//! s_1 = -S_1'(-phi)), and pushes up with F_i (plastic memory, [`Contact`]) at horizontal offset
-//! h_0 = +arm_0, h_1 = -arm_1 (contact_arm). Friction T acts horizontally. Equations:
+//! M X'' = T,   M Y'' = F_0 + F_1 - M g,   I phi'' = -(h_0 F_0 + h_1 F_1) - Y T.
 //!
-//! M X'' = T,   M Y'' = F_0 + F_1 - M g,   I phi'' = -(h_0 F_0 + h_1 F_1) + r_y,T T,
+//! Every point at the target plane slips with v_s = X' - phi' Y. Friction: none; Coulomb
+//! (T = -sign(v_s) mu N while slipping, the no-slip force while it fits in mu N, stick/slip
+//! changes as events); stick (no slip while any limiter carries load: the no-slip force, a
+//! constraint doing no work, and an impulse that stops the slip when a limiter lands sliding).
 //!
-//! where r_y,T is the vertical offset of the friction's point of application (-Y at the target
-//! plane; the pivot's offset for [`Friction::Stick`]).
+//! Energy: the crushing work of each limiter, the damping of the unloading lines and the
+//! friction work are integrated with the motion as their own states; with the kinetic,
+//! potential and stored elastic energies they must return the drop energy (else an error).
 
 use std::cell::Cell;
 
-use super::case::{DropCase, DynamicsError, Friction, RigidPackage};
-use super::contact::{event_direction, Contact, ContactEvent, Phase};
+use super::case::{DropCase, DynamicsError, Friction, Model, RigidPackage};
+use super::face::{Face, FaceEval, View};
 use super::ode::{integrate, max_over, Direction, End, OdeSystem, Options, Step, MAX_EVENTS};
 use super::response::{
-    Bottoming, EndReason, EnergyBalance, HistoryRow, ImpactSummary, Limiter, Response, ResponseKind,
+    Bottoming, EndReason, EnergyBalance, EventRecord, HistoryRow, ImpactKind, ImpactSummary,
+    Limiter, Outcome, Response, ResponseKind, Warning, RESTITUTION_WARNING,
 };
 use super::single::{check_model, MAX_PHASES};
 use super::LimiterModel;
 use crate::units::G0;
 
-/// Baumgarte frequency (rad/s) of the no-slip drift correction: weak against the contact
-/// frequencies (hundreds of rad/s), so it only removes integration drift.
+/// Rate (1/s) at which a drift of the no-slip velocity is removed: weak against the contact
+/// frequencies (hundreds of rad/s), so it only corrects integration drift.
 const BAUMGARTE: f64 = 20.0;
 
-/// Clockwise rotation R(phi) of a body offset into a world offset.
+/// Interval (s) of the rest checks.
+const CHECK_DT: f64 = 0.01;
+
+/// Clockwise rotation R(phi) of a body offset (x, y) into a world offset.
 fn rot(phi: f64, p: (f64, f64)) -> (f64, f64) {
     let (s, c) = phi.sin_cos();
     (p.0 * c + p.1 * s, -p.0 * s + p.1 * c)
 }
 
-/// Coulomb friction state.
+/// +1 for the top limiter (own angle phi), -1 for the bottom (own angle -phi).
+fn sigma(i: usize) -> f64 {
+    if i == 0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// Loading state of one limiter.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Coulomb {
-    /// no relative slip at the target line; T solved from d(v_s)/dt = -beta v_s
+enum Mode {
+    /// crushing on the static curve times the dynamic multiplier
+    Crushing,
+    /// on the elastic face left by the last crush (or untouched: no face)
+    Elastic,
+}
+
+/// Contact state of one limiter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lc {
+    mode: Mode,
+    face: Option<Face>,
+    /// damping coefficient of the face's unloading (N s/m)
+    c: f64,
+    /// rotational damping coefficient of the face (N m s/rad), scaled by the fraction of the
+    /// face pressing
+    c_rot: f64,
+    bottomed: bool,
+}
+
+/// Friction state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Fric {
+    /// no friction force (frictionless, or no limiter loaded)
+    Free,
+    /// no slip at the target line; T from d(v_s)/dt = -beta v_s
     Stuck,
     /// slipping with slip direction sign s: T = -s mu N
     Slip(f64),
@@ -50,290 +91,185 @@ enum Coulomb {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Ev {
-    Contact(usize, ContactEvent),
+    /// crushing: the approach rate at the line of action falls through zero
+    Turn(usize),
+    /// elastic: the face presses harder than the static curve
+    Reload(usize),
+    /// elastic: virgin material (not removed by the face's plane) reaches the target
+    Virgin(usize),
+    /// elastic: the face leaves / reaches the target
+    FaceOff(usize),
+    FaceOn(usize),
+    /// the crush reaches the available crush at the current angle
     Bottom(usize),
-    /// approach rate of contact i rising through zero on its elastic line (rebound stopped)
-    Rest(usize),
+    /// an open impact's force falls below the weight after its maximum crush
+    PulseEnd(usize),
     /// stuck -> slip: mu N - |T_req| falls through zero
     Unstick,
-    /// slip -> stuck candidate: slip velocity crosses zero
+    /// slipping: the slip velocity crosses zero
     SlipZero(Direction),
-    /// held rigid contact: reaction falls through zero (release, separation)
-    HeldRelease(usize),
-    /// held rigid contact: reaction rises through the plastic force (crushing resumes)
-    HeldCrush(usize),
 }
 
 /// Everything the right-hand side needs, for one phase.
 struct Sys<'a> {
     pkg: RigidPackage,
-    lims: [&'a dyn LimiterModel; 2],
-    contacts: [Contact; 2],
+    views: [View<'a>; 2],
+    lc: [Lc; 2],
     g: f64,
     friction: Friction,
-    coulomb: Coulomb,
-    /// pivot (body offset) and its initial world X, for Stick
-    pivot: (f64, f64),
-    pivot_x0: f64,
-    primary: usize,
-    /// initial CG height
-    y0c: f64,
+    fric: Fric,
     table: Vec<Ev>,
-    avail: [f64; 2],
     scale: [f64; 10],
     count: Cell<usize>,
+}
+
+/// One limiter at one state.
+#[derive(Debug, Clone, Copy, Default)]
+struct LimEval {
+    /// own angle
+    th: f64,
+    /// virgin approach D = S - Y
+    d: f64,
+    /// total vertical force (N)
+    f: f64,
+    /// world horizontal offset of its line of action
+    h: f64,
+    /// approach rate at the line of action (m/s)
+    va: f64,
+    /// crushing: static force and z; elastic: the undamped face force
+    f_static: f64,
+    face: FaceEval,
+    /// damping moment in the limiter's own frame (N m)
+    m_damp: f64,
 }
 
 /// Kinematics and forces at one state.
 #[derive(Debug, Clone, Copy)]
 struct Eval {
-    d: [f64; 2],
-    dd: [f64; 2],
-    f: [f64; 2],
-    h: [f64; 2],
-    t_fric: f64,
-    /// horizontal velocity of the friction's point of application
-    fric_vx: f64,
-    /// stuck friction required (Coulomb) and normal force
+    l: [LimEval; 2],
+    /// friction force
+    t: f64,
+    /// no-slip friction the constraint needs
     t_req: f64,
     normal: f64,
     slip_v: f64,
-    /// reaction of held contacts (N)
-    reaction: [f64; 2],
     acc: [f64; 3],
-}
-
-/// Forces and kinematics known before the constraint solve.
-#[derive(Debug, Clone, Copy, Default)]
-struct Known {
-    d: [f64; 2],
-    dd: [f64; 2],
-    slope: [f64; 2],
-    curv: [f64; 2],
-    f: [f64; 2],
-    h: [f64; 2],
-    fsum: f64,
-    q: f64,
-}
-
-/// The friction equation of the constraint solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum FricRow {
-    Zero,
-    /// T = -s mu N, holding s mu
-    Slip(f64),
-    /// no slip of the target line (Coulomb stuck)
-    Target,
-    /// no slip of the pivot (Stick): target acceleration and the pivot's r_x
-    Pivot {
-        target: f64,
-        rx: f64,
-    },
-}
-
-/// d^2(support_depth)/d(theta)^2 by central difference of the slope.
-fn curvature(lim: &dyn LimiterModel, th: f64) -> f64 {
-    let h = 1e-5;
-    (lim.support_slope(th + h) - lim.support_slope(th - h)) / (2.0 * h)
-}
-
-/// Solve a 3x3 linear system by Gaussian elimination with partial pivoting (a singular system
-/// returns zeros).
-fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
-    for c in 0..3 {
-        let p = (c..3)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .unwrap_or(c);
-        if a[p][c].abs() < 1e-300 {
-            return [0.0; 3];
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..3 {
-            let f = a[r][c] / a[c][c];
-            for k in c..3 {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; 3];
-    for r in (0..3).rev() {
-        let mut s = b[r];
-        for k in r + 1..3 {
-            s -= a[r][k] * x[k];
-        }
-        x[r] = s / a[r][r];
-    }
-    x
+    /// damping power of both limiters (W, >= 0)
+    damp_power: f64,
 }
 
 impl Sys<'_> {
-    fn own(i: usize, phi: f64) -> f64 {
-        if i == 0 {
-            phi
-        } else {
-            -phi
-        }
-    }
-
-    /// Reactions (R_0, R_1, T) from the linear constraint equations A u = b: a held contact i
-    /// keeps d_i'' = s_i phi'' + c_i phi'^2 - Y'' = -2 beta d_i' - beta^2 (d_i - d_max); the
-    /// friction row is T = 0, T = -s mu N (slip), the target-line no-slip
-    /// X'' - Y phi'' - phi' Y' = -beta v_s (Coulomb stuck) or the pivot no-slip
-    /// X'' + r_y phi'' - phi'^2 r_x = -2 beta v_p - beta^2 e_p (Stick).
-    #[allow(clippy::too_many_arguments)]
-    fn solve(&self, y: &[f64; 10], k: &Known, row_t: FricRow, ry: f64) -> [f64; 3] {
-        let m = self.pkg.mass;
-        let inertia = self.pkg.inertia_cg;
-        let (yc, om, vy) = (y[1], y[5], y[4]);
-        // phi'' = (q + [-h0, -h1, ry] . u)/I ; Y'' = (F + [1, 1, 0] . u)/M - g ; X'' = T/M
-        let cphi = [-k.h[0] / inertia, -k.h[1] / inertia, ry / inertia];
-        let phi0 = k.q / inertia;
-        let cy = [1.0 / m, 1.0 / m, 0.0];
-        let y0 = k.fsum / m - self.g;
-        let mut a = [[0.0; 3]; 3];
-        let mut b = [0.0; 3];
-        for i in 0..2 {
-            if self.contacts[i].phase == Phase::Held {
-                let s = k.slope[i];
-                for c in 0..3 {
-                    a[i][c] = s * cphi[c] - cy[c];
+    fn lim_eval(&self, i: usize, y: &[f64; 10]) -> LimEval {
+        let (yc, phi, vy, om) = (y[1], y[2], y[4], y[5]);
+        let v = &self.views[i];
+        let th = sigma(i) * phi;
+        let thd = sigma(i) * om;
+        let d = v.support(th) - yc;
+        let lc = &self.lc[i];
+        match lc.mode {
+            Mode::Crushing => {
+                let c = v.crushing(th, d);
+                let va = c.arm * thd - vy;
+                let z = v.z(th, d.max(0.0), va);
+                let f = if d >= 0.0 { z * c.f } else { 0.0 };
+                LimEval {
+                    th,
+                    d,
+                    f,
+                    h: sigma(i) * c.arm,
+                    va,
+                    f_static: c.f,
+                    face: FaceEval::default(),
+                    m_damp: 0.0,
                 }
-                let e = k.d[i] - self.contacts[i].d_max;
-                let rhs = -2.0 * BAUMGARTE * k.dd[i] - BAUMGARTE * BAUMGARTE * e;
-                b[i] = rhs - k.curv[i] * om * om - s * phi0 + y0;
-            } else {
-                a[i][i] = 1.0;
             }
-        }
-        match row_t {
-            FricRow::Zero => a[2][2] = 1.0,
-            FricRow::Slip(smu) => {
-                a[2] = [smu, smu, 1.0];
-                b[2] = -smu * k.fsum;
-            }
-            FricRow::Target => {
-                // X'' - Y phi'' = -beta v_s + phi' Y'
-                for c in 0..3 {
-                    a[2][c] = -yc * cphi[c];
+            Mode::Elastic => match lc.face {
+                None => LimEval {
+                    th,
+                    d,
+                    h: sigma(i) * v.slope(th),
+                    va: v.slope(th) * thd - vy,
+                    ..Default::default()
+                },
+                Some(face) => {
+                    let fe = face.eval(th, yc);
+                    let va = fe.arm * thd - vy;
+                    let damped = (fe.force - lc.c * (-va).max(0.0)).max(0.0);
+                    let m_damp = if fe.force > 0.0 {
+                        -lc.c_rot * fe.fraction * thd
+                    } else {
+                        0.0
+                    };
+                    LimEval {
+                        th,
+                        d,
+                        f: damped,
+                        h: sigma(i) * fe.arm,
+                        va,
+                        f_static: fe.force,
+                        face: fe,
+                        m_damp,
+                    }
                 }
-                a[2][2] += 1.0 / m;
-                b[2] = -BAUMGARTE * (y[3] - om * yc) + om * vy + yc * phi0;
-            }
-            FricRow::Pivot { target, rx } => {
-                for c in 0..3 {
-                    a[2][c] = ry * cphi[c];
-                }
-                a[2][2] += 1.0 / m;
-                b[2] = target + om * om * rx - ry * phi0;
-            }
+            },
         }
-        solve3(a, b)
     }
 
     fn eval(&self, y: &[f64; 10]) -> Eval {
-        let (yc, phi, vx, vy, om) = (y[1], y[2], y[3], y[4], y[5]);
+        let (yc, vx, vy, om) = (y[1], y[3], y[4], y[5]);
         let m = self.pkg.mass;
         let inertia = self.pkg.inertia_cg;
-        let mut k = Known::default();
-        let mut held = [false; 2];
-        for i in 0..2 {
-            let th = Self::own(i, phi);
-            let lim = self.lims[i];
-            let sg = if i == 0 { 1.0 } else { -1.0 };
-            k.d[i] = lim.support_depth(th) - yc;
-            k.slope[i] = sg * lim.support_slope(th);
-            k.dd[i] = k.slope[i] * om - vy;
-            held[i] = self.contacts[i].phase == Phase::Held;
-            if held[i] {
-                k.curv[i] = curvature(lim, th);
-                k.h[i] = sg * lim.contact_arm(th, k.d[i].max(0.0));
-                continue;
-            }
-            k.f[i] = self.contacts[i].force(lim, th, k.d[i], k.dd[i]);
-            k.h[i] = if k.f[i] > 0.0 {
-                sg * lim.contact_arm(th, k.d[i].max(0.0))
-            } else {
-                k.slope[i]
-            };
-        }
-        k.fsum = k.f[0] + k.f[1];
-        // moment of the known vertical forces, CCW sign folded in: I phi'' = q + ...
-        k.q = -(k.h[0] * k.f[0] + k.h[1] * k.f[1]);
+        let l = [self.lim_eval(0, y), self.lim_eval(1, y)];
+        let normal = l[0].f + l[1].f;
+        // own-frame moments map to phi with the own-angle sign: theta_i = sigma_i phi
+        let q = -(l[0].h * l[0].f + l[1].h * l[1].f) + l[0].m_damp - l[1].m_damp;
         let slip_v = vx - om * yc;
-        let loaded = k.fsum > 0.0 || held[0] || held[1];
-        let (row, ry, fvx) = match self.friction {
-            Friction::None => (FricRow::Zero, -yc, slip_v),
-            Friction::Coulomb(mu) => match self.coulomb {
-                Coulomb::Stuck if loaded => (FricRow::Target, -yc, slip_v),
-                Coulomb::Stuck => (FricRow::Zero, -yc, slip_v),
-                Coulomb::Slip(s) => (FricRow::Slip(s * mu), -yc, slip_v),
-            },
-            Friction::Stick => {
-                let r = rot(phi, self.pivot);
-                let vpx = vx + om * r.1;
-                if k.f[self.primary] > 0.0 || held[self.primary] {
-                    let err = y[0] + r.0 - self.pivot_x0;
-                    let target = -2.0 * BAUMGARTE * vpx - BAUMGARTE * BAUMGARTE * err;
-                    (FricRow::Pivot { target, rx: r.0 }, r.1, vpx)
+        // no-slip force: d(v_s)/dt = X'' - Y phi'' - phi' Y' = -beta v_s with
+        // X'' = T/M, phi'' = (q - Y T)/I
+        let t_req = (-BAUMGARTE * slip_v + om * vy + yc * q / inertia) / (1.0 / m + yc * yc / inertia);
+        let t = match (self.friction, self.fric) {
+            (_, Fric::Free) | (Friction::None, _) => 0.0,
+            (_, Fric::Stuck) => {
+                if normal > 0.0 {
+                    t_req
                 } else {
-                    (FricRow::Zero, r.1, vpx)
+                    0.0
                 }
             }
+            (Friction::Coulomb(mu), Fric::Slip(s)) => -s * mu * normal,
+            (_, Fric::Slip(_)) => 0.0,
         };
-        let u = if held[0] || held[1] || !matches!(row, FricRow::Zero) {
-            self.solve(y, &k, row, ry)
-        } else {
-            [0.0; 3]
-        };
-        let t_req = match (self.friction, row) {
-            (Friction::Coulomb(_), FricRow::Target) => u[2],
-            (Friction::Coulomb(_), _) => self.solve(y, &k, FricRow::Target, -yc)[2],
-            _ => 0.0,
-        };
-        let mut f = k.f;
-        let mut reaction = [0.0; 2];
-        for i in 0..2 {
-            if held[i] {
-                f[i] = u[i];
-                reaction[i] = u[i];
+        let mut damp_power = 0.0;
+        for (i, le) in l.iter().enumerate() {
+            if le.face.force > 0.0 {
+                damp_power += (le.face.force - le.f) * (-le.va) - le.m_damp * sigma(i) * om;
             }
         }
-        let t_fric = u[2];
-        let normal = f[0] + f[1];
-        let q = -(k.h[0] * f[0] + k.h[1] * f[1]);
-        let ax = t_fric / m;
-        let ay = normal / m - self.g;
-        let al = (q + ry * t_fric) / inertia;
         Eval {
-            d: k.d,
-            dd: k.dd,
-            f,
-            h: k.h,
-            t_fric,
-            fric_vx: fvx,
+            l,
+            t,
             t_req,
             normal,
             slip_v,
-            reaction,
-            acc: [ax, ay, al],
+            acc: [t / m, normal / m - self.g, (q - yc * t) / inertia],
+            damp_power,
         }
     }
 
-    /// Vertical accelerations (m/s^2, up) of the CG, the top end and the bottom end.
-    fn vertical_acc(&self, y: &[f64; 10]) -> [f64; 3] {
+    /// Vertical readings (g) at the CG, the top end and the bottom end: the vertical
+    /// acceleration there plus g, over g0 (the CG's is the contact force over the weight).
+    fn readings(&self, y: &[f64; 10]) -> [f64; 3] {
         let e = self.eval(y);
         let (phi, om) = (y[2], y[5]);
-        let mut out = [e.acc[1], 0.0, 0.0];
+        let mut out = [e.acc[1] + self.g, 0.0, 0.0];
         for (k, x) in [self.pkg.top_end_x, self.pkg.bottom_end_x]
             .iter()
             .enumerate()
         {
             let r = rot(phi, (*x, 0.0));
-            out[k + 1] = e.acc[1] - e.acc[2] * r.0 - om * om * r.1;
+            out[k + 1] = e.acc[1] - e.acc[2] * r.0 - om * om * r.1 + self.g;
         }
-        out
+        out.map(|a| a / G0)
     }
 }
 
@@ -341,44 +277,59 @@ impl OdeSystem<10> for Sys<'_> {
     fn rhs(&self, _t: f64, y: &[f64; 10]) -> [f64; 10] {
         self.count.set(self.count.get() + 1);
         let e = self.eval(y);
-        let (vx, vy, om) = (y[3], y[4], y[5]);
-        let mut body = 0.0;
-        for i in 0..2 {
-            // vertical velocity of the material point under the force: Y' - phi' h
-            body -= e.f[i] * (vy - om * e.h[i]);
-        }
+        let crush = |i: usize| {
+            if self.lc[i].mode == Mode::Crushing {
+                e.l[i].f * e.l[i].va
+            } else {
+                0.0
+            }
+        };
         [
-            vx,
-            vy,
-            om,
+            y[3],
+            y[4],
+            y[5],
             e.acc[0],
             e.acc[1],
             e.acc[2],
-            e.f[0] * e.dd[0],
-            e.f[1] * e.dd[1],
-            body,
-            -e.t_fric * e.fric_vx,
+            crush(0),
+            crush(1),
+            e.damp_power,
+            -e.t * e.slip_v,
         ]
     }
     fn events(&self, _t: f64, y: &[f64; 10], g: &mut [f64]) {
         let e = self.eval(y);
         for (k, ev) in self.table.iter().enumerate() {
             g[k] = match *ev {
-                Ev::Contact(i, kind) => self.contacts[i].event_value(kind, e.d[i], e.dd[i]),
-                Ev::Bottom(i) => e.d[i] - self.avail[i],
-                Ev::Rest(i) => e.dd[i],
+                Ev::Turn(i) => e.l[i].va,
+                Ev::Reload(i) => {
+                    let le = &e.l[i];
+                    if le.d > 0.0 {
+                        let v = &self.views[i];
+                        le.f - v.z(le.th, le.d, le.va) * v.force(le.th, le.d)
+                    } else {
+                        -1.0
+                    }
+                }
+                Ev::Virgin(i) => {
+                    let le = &e.l[i];
+                    match self.lc[i].face {
+                        None => le.d,
+                        Some(face) => {
+                            let intact =
+                                face.rho - self.views[i].support_point_depth(le.th, face.theta_c);
+                            le.d.min(intact)
+                        }
+                    }
+                }
+                Ev::FaceOff(i) | Ev::FaceOn(i) => e.l[i].face.e_max,
+                Ev::Bottom(i) => e.l[i].d - self.views[i].available(e.l[i].th),
+                Ev::PulseEnd(i) => e.l[i].f - self.pkg.mass * G0,
                 Ev::Unstick => match self.friction {
                     Friction::Coulomb(mu) => mu * e.normal - e.t_req.abs(),
                     _ => 1.0,
                 },
                 Ev::SlipZero(_) => e.slip_v,
-                Ev::HeldRelease(i) => e.reaction[i],
-                Ev::HeldCrush(i) => {
-                    let th = Self::own(i, y[2]);
-                    let d = e.d[i].max(0.0);
-                    e.reaction[i]
-                        - self.lims[i].dynamic_factor(th, d, 0.0) * self.lims[i].static_force(th, d)
-                }
             };
         }
     }
@@ -387,11 +338,9 @@ impl OdeSystem<10> for Sys<'_> {
     }
     fn direction(&self, i: usize) -> Direction {
         match self.table[i] {
-            Ev::Contact(_, kind) => event_direction(kind),
-            Ev::Bottom(_) | Ev::Rest(_) => Direction::Rising,
-            Ev::Unstick | Ev::HeldRelease(_) => Direction::Falling,
+            Ev::Turn(_) | Ev::FaceOff(_) | Ev::PulseEnd(_) | Ev::Unstick => Direction::Falling,
+            Ev::Reload(_) | Ev::Virgin(_) | Ev::FaceOn(_) | Ev::Bottom(_) => Direction::Rising,
             Ev::SlipZero(d) => d,
-            Ev::HeldCrush(_) => Direction::Rising,
         }
     }
     fn scales(&self) -> [f64; 10] {
@@ -399,98 +348,374 @@ impl OdeSystem<10> for Sys<'_> {
     }
 }
 
-/// Per-limiter bookkeeping for the summaries.
-#[derive(Debug, Clone, Copy, Default)]
-struct Track {
-    t_contact: Option<f64>,
-    theta_contact: f64,
-    v_contact: f64,
-    om_contact: f64,
-    max_d: f64,
-    theta_at_max: f64,
-    t_sep: Option<f64>,
-    rebound: Option<f64>,
-    rested: bool,
-    bottoming: Option<Bottoming>,
+/// One impact being tracked.
+#[derive(Debug, Clone)]
+struct Open {
+    limiter: usize,
+    summary: ImpactSummary,
+    /// the crush has turned at least once (the pulse-end test is armed)
+    turned: bool,
 }
 
-/// Peaks (value, time) of the vertical deceleration at CG, top end, bottom end in one window.
-type Peaks = [(f64, f64); 3];
+/// Bookkeeping of the run outside the integrated state.
+struct Run<'a> {
+    pkg: RigidPackage,
+    views: [View<'a>; 2],
+    lc: [Lc; 2],
+    fric: Fric,
+    friction: Friction,
+    g: f64,
+    damping_ratio: f64,
+    /// the deck's unloading stiffness of each limiter (N/m)
+    k_deck: [f64; 2],
+    scale: [f64; 10],
+    /// impacts in order of start, and which are open
+    impacts: Vec<Open>,
+    open: [Option<usize>; 2],
+    /// the limiter has had a first impact
+    struck: [bool; 2],
+    events: Vec<EventRecord>,
+    warnings: Vec<Warning>,
+    /// plastic accounting: elastic energy carried into crushing phases, recoverable energy
+    /// left at turns (J)
+    carried_in: f64,
+    left_at_turns: f64,
+    /// friction work of the stick impulses (J)
+    impulse_loss: f64,
+}
 
-fn update_peaks(peaks: &mut Peaks, sys: &Sys<'_>, steps: &[Step<10>]) {
-    for (k, p) in peaks.iter_mut().enumerate() {
-        if let Some((t, _, a)) = max_over(steps, |_, yy| sys.vertical_acc(yy)[k]) {
-            if a > p.0 {
-                *p = (a, t);
+impl<'a> Run<'a> {
+    fn sys(&self) -> Result<Sys<'a>, DynamicsError> {
+        let table = self.table();
+        if table.len() > MAX_EVENTS {
+            return Err(DynamicsError::TooManyEvents(table.len(), MAX_EVENTS));
+        }
+        Ok(Sys {
+            pkg: self.pkg,
+            views: self.views,
+            lc: self.lc,
+            g: self.g,
+            friction: self.friction,
+            fric: self.fric,
+            table,
+            scale: self.scale,
+            count: Cell::new(0),
+        })
+    }
+
+    fn table(&self) -> Vec<Ev> {
+        let mut t = Vec::new();
+        for i in 0..2 {
+            let lc = &self.lc[i];
+            match lc.mode {
+                Mode::Crushing => t.push(Ev::Turn(i)),
+                Mode::Elastic => {
+                    t.push(Ev::Virgin(i));
+                    if lc.face.is_some() {
+                        t.extend([Ev::Reload(i), Ev::FaceOff(i), Ev::FaceOn(i)]);
+                    }
+                }
+            }
+            if !lc.bottomed {
+                t.push(Ev::Bottom(i));
+            }
+            if let Some(k) = self.open[i] {
+                if self.impacts[k].turned {
+                    t.push(Ev::PulseEnd(i));
+                }
+            }
+        }
+        if let Friction::Coulomb(_) = self.friction {
+            match self.fric {
+                Fric::Stuck => t.push(Ev::Unstick),
+                Fric::Slip(s) => t.push(Ev::SlipZero(if s > 0.0 {
+                    Direction::Falling
+                } else {
+                    Direction::Rising
+                })),
+                Fric::Free => {}
+            }
+        }
+        t
+    }
+
+    fn label(i: usize) -> Limiter {
+        if i == 0 {
+            Limiter::Top
+        } else {
+            Limiter::Bottom
+        }
+    }
+
+    fn log(&mut self, t: f64, kind: &str, i: Option<usize>) {
+        self.events.push(EventRecord {
+            t,
+            kind: kind.to_string(),
+            limiter: i.map(Self::label),
+        });
+    }
+
+    /// Open an impact on limiter i at time t.
+    fn open_impact(&mut self, i: usize, t: f64, y: &[f64; 10], e: &Eval) {
+        let kind = if self.impacts.is_empty() || (t == 0.0 && !self.struck[i]) {
+            ImpactKind::Primary
+        } else if !self.struck[i] {
+            ImpactKind::Secondary
+        } else {
+            ImpactKind::Later
+        };
+        self.struck[i] = true;
+        let mut s = ImpactSummary::start(Self::label(i), kind, t, e.l[i].th);
+        s.contact_velocity = e.l[i].va;
+        s.angular_velocity = y[5];
+        self.impacts.push(Open {
+            limiter: i,
+            summary: s,
+            turned: false,
+        });
+        self.open[i] = Some(self.impacts.len() - 1);
+    }
+
+    /// Close limiter i's open impact at time t.
+    fn close_impact(&mut self, i: usize, t: f64, end: EndReason, rebound: Option<f64>) {
+        if let Some(k) = self.open[i].take() {
+            let s = &mut self.impacts[k].summary;
+            s.duration = t - s.t_contact;
+            s.end = end;
+            s.rebound_velocity = rebound;
+            if let Some(vr) = rebound {
+                if s.contact_velocity > 0.0 {
+                    let e = vr / s.contact_velocity;
+                    s.restitution = Some(e);
+                    if e > RESTITUTION_WARNING {
+                        self.warnings.push(Warning::HighRestitution {
+                            limiter: s.limiter,
+                            restitution: e,
+                        });
+                    }
+                }
             }
         }
     }
-}
 
-fn build_table(
-    contacts: &[Contact; 2],
-    bottomed: [bool; 2],
-    friction: Friction,
-    coulomb: Coulomb,
-) -> Vec<Ev> {
-    let mut t = Vec::new();
-    for (i, c) in contacts.iter().enumerate() {
-        for &k in c.active_events() {
-            t.push(Ev::Contact(i, k));
-        }
-        if !bottomed[i] {
-            t.push(Ev::Bottom(i));
-        }
-        if c.phase == Phase::Elastic && c.f_max > 0.0 {
-            t.push(Ev::Rest(i));
-        }
-        if c.phase == Phase::Held {
-            t.push(Ev::HeldRelease(i));
-            t.push(Ev::HeldCrush(i));
+    /// Update the open impacts' crush measures at a state.
+    fn track(&mut self, e: &Eval) {
+        for i in 0..2 {
+            if let Some(k) = self.open[i] {
+                let le = &e.l[i];
+                let avail = self.views[i].available(le.th);
+                let s = &mut self.impacts[k].summary;
+                if le.d > s.max_crush {
+                    s.max_crush = le.d;
+                    s.theta_at_max = le.th;
+                    s.available_at_max = avail;
+                }
+                s.crush_margin = s.crush_margin.min(avail - le.d.max(0.0));
+            }
         }
     }
-    if let Friction::Coulomb(_) = friction {
-        match coulomb {
-            Coulomb::Stuck => t.push(Ev::Unstick),
-            Coulomb::Slip(s) => t.push(Ev::SlipZero(if s > 0.0 {
-                Direction::Falling
+
+    /// Peaks of the readings over a segment, for the impacts open during it.
+    fn peaks(&mut self, sys: &Sys<'_>, steps: &[Step<10>]) {
+        if self.open.iter().all(|o| o.is_none()) || steps.is_empty() {
+            return;
+        }
+        let mut best = [(f64::NEG_INFINITY, 0.0); 3];
+        for (k, b) in best.iter_mut().enumerate() {
+            if let Some((t, _, a)) = max_over(steps, |_, yy| sys.readings(yy)[k]) {
+                *b = (a, t);
+            }
+        }
+        for k in self.open.iter().flatten() {
+            let s = &mut self.impacts[*k].summary;
+            if best[0].0 > s.peak_g {
+                s.peak_g = best[0].0;
+                s.peak_decel = best[0].0 * G0;
+                s.t_peak = best[0].1;
+            }
+            s.peak_g_top_end = s.peak_g_top_end.max(best[1].0);
+            s.peak_g_bottom_end = s.peak_g_bottom_end.max(best[2].0);
+        }
+    }
+
+    /// The stiffness of the unloading line after a turn at (theta, d): the deck's, or the
+    /// curve's tangent times z(0) if that is stiffer (a warning then).
+    fn unloading_k(&mut self, i: usize, th: f64, d: f64) -> f64 {
+        let v = &self.views[i];
+        let tangent = v.z(th, d, 0.0) * v.tangent(th, d);
+        let k = self.k_deck[i];
+        if tangent > k {
+            if !self
+                .warnings
+                .iter()
+                .any(|w| matches!(w, Warning::UnloadingStiffened { limiter, .. } if *limiter == Self::label(i)))
+            {
+                self.warnings.push(Warning::UnloadingStiffened {
+                    limiter: Self::label(i),
+                    deck: k,
+                    used: tangent,
+                });
+            }
+            tangent
+        } else {
+            k
+        }
+    }
+
+    /// Start a crushing phase of limiter i (first contact, reload or virgin touch).
+    fn start_crushing(&mut self, i: usize, e: &Eval) {
+        self.carried_in += e.l[i].face.energy;
+        self.lc[i].mode = Mode::Crushing;
+        self.lc[i].face = None;
+    }
+
+    /// The friction state when a limiter starts to carry load at a state with slip velocity
+    /// `vs`; for stick, the impulse that stops the slip (returns the new state).
+    fn landing_friction(&mut self, y: &mut [f64; 10], e: &Eval) {
+        match self.friction {
+            Friction::None => self.fric = Fric::Free,
+            Friction::Stick => {
+                if e.slip_v.abs() > 1e-12 {
+                    // tangential impulse P at the target line: X' += P/M, phi' -= Y P / I,
+                    // chosen so that v_s = X' - phi' Y becomes zero
+                    let (m, inertia, yc) = (self.pkg.mass, self.pkg.inertia_cg, y[1]);
+                    let ke0 = kinetic(&self.pkg, y);
+                    let p = -e.slip_v / (1.0 / m + yc * yc / inertia);
+                    y[3] += p / m;
+                    y[5] -= yc * p / inertia;
+                    self.impulse_loss += ke0 - kinetic(&self.pkg, y);
+                }
+                self.fric = Fric::Stuck;
+            }
+            Friction::Coulomb(mu) => {
+                self.fric = decide_coulomb(e, mu);
+            }
+        }
+    }
+
+    /// Apply the phase change of event `ev` at time t (state y, evaluated as e); Some(outcome)
+    /// when the run ends here.
+    fn handle(
+        &mut self,
+        ev: Ev,
+        t: f64,
+        y: &mut [f64; 10],
+        e: &Eval,
+    ) -> Result<Option<Outcome>, DynamicsError> {
+        match ev {
+
+        Ev::Turn(i) => {
+            let le = e.l[i];
+            let k = self.unloading_k(i, le.th, le.d);
+            let f = self.views[i].z(le.th, le.d, 0.0) * le.f_static;
+            let arm = le.h * sigma(i);
+            let face = Face::at_turn(&self.views[i], le.th, le.d, f, arm, k);
+            self.left_at_turns += f * f / (2.0 * k);
+            self.lc[i].mode = Mode::Elastic;
+            self.lc[i].face = Some(face);
+            self.lc[i].c = 2.0 * self.damping_ratio * (k * self.pkg.mass).sqrt();
+            // the face's rocking stiffness k b^2 / 3 against the package's inertia
+            self.lc[i].c_rot = 2.0
+                * self.damping_ratio
+                * (k * face.b * face.b / 3.0 * self.pkg.inertia_cg).sqrt();
+            if let Some(o) = self.open[i] {
+                self.impacts[o].turned = true;
+            }
+            self.log(t, "turn", Some(i));
+        }
+        Ev::Reload(i) | Ev::Virgin(i) => {
+            self.start_crushing(i, e);
+            let name = if matches!(ev, Ev::Reload(_)) {
+                "reload"
             } else {
-                Direction::Rising
-            })),
+                "contact"
+            };
+            if self.open[i].is_none() {
+                self.open_impact(i, t, y, e);
+            }
+            if e.normal <= 0.0 || self.fric == Fric::Free {
+                self.landing_friction(y, e);
+            }
+            self.log(t, name, Some(i));
         }
+        Ev::FaceOn(i) => {
+            if self.open[i].is_none() {
+                self.open_impact(i, t, y, e);
+            }
+            if e.l[1 - i].f <= 0.0 {
+                self.landing_friction(y, e);
+            }
+            self.log(t, "contact", Some(i));
+        }
+        Ev::FaceOff(i) => {
+            self.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
+            if e.l[1 - i].f <= 0.0 {
+                self.fric = Fric::Free;
+            }
+            self.log(t, "separation", Some(i));
+        }
+        Ev::PulseEnd(i) => {
+            self.close_impact(i, t, EndReason::PulseEnd, None);
+            self.log(t, "pulse end", Some(i));
+        }
+        Ev::Bottom(i) => {
+            self.lc[i].bottomed = true;
+            if let Some(o) = self.open[i] {
+                self.impacts[o].summary.bottoming = Some(Bottoming {
+                    time: t,
+                    crush: e.l[i].d,
+                });
+            }
+            self.log(t, "bottoming", Some(i));
+            for j in 0..2 {
+                if self.open[j].is_some() {
+                    self.close_impact(j, t, EndReason::Bottomed, None);
+                }
+            }
+            return Ok(Some(Outcome::Bottomed));
+        }
+        Ev::Unstick => {
+            self.fric = Fric::Slip(-e.t_req.signum());
+            self.log(t, "slip", None);
+        }
+        Ev::SlipZero(_) => {
+            if let Friction::Coulomb(mu) = self.friction {
+                let mut probe = *e;
+                probe.slip_v = 0.0;
+                self.fric = decide_coulomb(&probe, mu);
+                if self.fric == Fric::Stuck {
+                    self.log(t, "stick", None);
+                }
+            }
+        }
+        }
+        Ok(None)
     }
-    t.truncate(MAX_EVENTS);
-    t
 }
 
-/// Decide the Coulomb state at a state where the slip velocity is zero: stuck if the required
-/// friction fits in mu N; otherwise slipping against it. With no normal force the ratio
-/// |T_req| / N is estimated from a unit force on the primary limiter.
-fn decide_coulomb(sys: &Sys<'_>, y: &[f64; 10], mu: f64) -> Coulomb {
-    let e = sys.eval(y);
-    let (t_req, n) = if e.normal > 0.0 {
-        (e.t_req, e.normal)
+fn kinetic(pkg: &RigidPackage, y: &[f64; 10]) -> f64 {
+    0.5 * pkg.mass * (y[3] * y[3] + y[4] * y[4]) + 0.5 * pkg.inertia_cg * y[5] * y[5]
+}
+
+/// Coulomb state at a state where a limiter carries load: slipping if the slip velocity is
+/// not zero or the no-slip force does not fit in mu N; stuck otherwise.
+fn decide_coulomb(e: &Eval, mu: f64) -> Fric {
+    let tiny = 1e-9;
+    if e.slip_v.abs() > tiny {
+        Fric::Slip(e.slip_v.signum())
+    } else if e.normal > 0.0 && e.t_req.abs() > mu * e.normal {
+        Fric::Slip(-e.t_req.signum())
     } else {
-        // T_req per unit force at the primary: Y (-h_p) / I / (1/M + Y^2/I)
-        let m = sys.pkg.mass;
-        let i = sys.pkg.inertia_cg;
-        let yc = y[1];
-        let hp = e.h[sys.primary];
-        (yc * (-hp) / i / (1.0 / m + yc * yc / i), 1.0)
-    };
-    if t_req.abs() <= mu * n {
-        Coulomb::Stuck
-    } else {
-        Coulomb::Slip(-t_req.signum())
+        Fric::Stuck
     }
 }
 
-/// Simulate a drop with the general planar rigid-body model at any angle `case.theta` (the
-/// friction of `case.friction`; `case.model` and `case.cg_over_corner` are ignored). Time starts
-/// at the first contact of the lower limiter. The run ends when, after the secondary limiter's
-/// first contact, both limiters are force-free after a separation or the secondary's rebound
-/// stops on its elastic line; or, before any secondary contact, when the primary's rebound stops
-/// while the package rotates away from the secondary; or at `case.t_max`.
+/// Simulate a drop with the general planar rigid-body model at any angle `case.theta`, with the
+/// friction of `case.model` (the planar options; [`Model::Paper`] is an error here). Time
+/// starts at the first contact of the lower limiter (of both in a side drop). The run goes on
+/// through every impact (primary, secondary, rebounds and reloads) until the package rests on
+/// the target, or with no gravity moves away for good; a bottoming stops it; a run that
+/// reaches `case.t_max` or the step budget did not finish ([`Outcome::DidNotFinish`]).
 pub fn planar_drop(
     pkg: &RigidPackage,
     top: &dyn LimiterModel,
@@ -499,277 +724,256 @@ pub fn planar_drop(
 ) -> Result<Response, DynamicsError> {
     pkg.validate()?;
     case.validate()?;
-    let lims = [top, bottom];
+    let friction = match case.model {
+        Model::Planar { friction } => friction,
+        Model::Paper { .. } => {
+            return Err(DynamicsError::Invalid {
+                name: "model",
+                value: f64::NAN,
+                must: "the planar model for planar_drop",
+            })
+        }
+    };
+    let views = [View { lim: top }, View { lim: bottom }];
     let th0 = case.theta;
-    let (s0, a0) = check_model(top, th0)?;
-    let (s1, a1) = check_model(bottom, -th0)?;
+    check_model(top, th0.clamp(-1.5533, std::f64::consts::FRAC_PI_2))?;
+    check_model(bottom, (-th0).clamp(-1.5533, std::f64::consts::FRAC_PI_2))?;
+    let k_deck = [top.unloading_stiffness(), bottom.unloading_stiffness()];
+    for (i, k) in k_deck.iter().enumerate() {
+        if !(k.is_finite() && *k > 0.0) {
+            return Err(DynamicsError::Invalid {
+                name: if i == 0 {
+                    "top unloading stiffness"
+                } else {
+                    "bottom unloading stiffness"
+                },
+                value: *k,
+                must: "positive and finite for the planar model",
+            });
+        }
+    }
+    let s0 = views[0].support(th0);
+    let s1 = views[1].support(-th0);
     let v0 = case.impact_speed();
     let g = case.g();
     let m = pkg.mass;
     let e0 = 0.5 * m * v0 * v0;
-    let both = (s0 - s1).abs() <= 1e-12 * s0.abs().max(s1.abs()).max(1.0);
+    let both = (s0 - s1).abs() <= 1e-9 * s0.abs().max(s1.abs()).max(1.0);
     let primary = if s0 >= s1 { 0 } else { 1 };
     let y0c = s0.max(s1);
-    let mut contacts = [
-        Contact::untouched(top.unloading_stiffness()),
-        Contact::untouched(bottom.unloading_stiffness()),
-    ];
-    contacts[primary] = Contact::loading(lims[primary].unloading_stiffness());
-    if both {
-        contacts[1 - primary] = Contact::loading(lims[1 - primary].unloading_stiffness());
-    }
-    // primary's lowest point, body offset (for the Stick pivot)
-    let slope_p = if primary == 0 {
-        top.support_slope(th0)
-    } else {
-        -bottom.support_slope(-th0)
-    };
-    let pivot_world = (slope_p, -y0c);
-    let pivot = rot(-th0, pivot_world);
+    let a0 = views[0].available(th0);
+    let a1 = views[1].available(-th0);
     let lscale = y0c.abs().max(a0.abs()).max(a1.abs()).max(1e-3);
-    let wscale = v0 / lscale;
-    let scale = [lscale, lscale, 1.0, v0, v0, wscale, e0, e0, e0, e0];
+    let scale = [lscale, lscale, 1.0, v0, v0, v0 / lscale, e0, e0, e0, e0];
+    // the farthest any limiter point can be below the CG: beyond it no contact is possible
+    let reach = (0..=72)
+        .map(|k| -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 36.0)
+        .map(|t| views[0].support(t).max(views[1].support(t)))
+        .fold(0.0f64, f64::max)
+        * 1.05;
+    let untouched = Lc {
+        mode: Mode::Elastic,
+        face: None,
+        c: 0.0,
+        c_rot: 0.0,
+        bottomed: false,
+    };
+    let mut run = Run {
+        pkg: *pkg,
+        views,
+        lc: [untouched; 2],
+        fric: Fric::Free,
+        friction,
+        g,
+        damping_ratio: case.unloading_damping,
+        k_deck,
+        scale,
+        impacts: Vec::new(),
+        open: [None, None],
+        struck: [false; 2],
+        events: Vec::new(),
+        warnings: Vec::new(),
+        carried_in: 0.0,
+        left_at_turns: 0.0,
+        impulse_loss: 0.0,
+    };
     let mut y = [0.0, y0c, th0, 0.0, -v0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let mut t = 0.0;
-    let mut coulomb = Coulomb::Stuck;
-    let mut tracks = [Track::default(); 2];
-    tracks[primary].t_contact = Some(0.0);
-    tracks[primary].theta_contact = Sys::own(primary, th0);
-    tracks[primary].v_contact = v0;
-    if both {
-        tracks[1 - primary] = tracks[primary];
-        tracks[1 - primary].theta_contact = Sys::own(1 - primary, th0);
+    let starters: Vec<usize> = if both { vec![0, 1] } else { vec![primary] };
+    {
+        let e = run.sys()?.eval(&y);
+        for &i in &starters {
+            run.start_crushing(i, &e);
+            run.open_impact(i, 0.0, &y, &e);
+            run.log(0.0, "contact", Some(i));
+        }
+        let e = run.sys()?.eval(&y);
+        run.landing_friction(&mut y, &e);
     }
-    let mut bottomed = [false; 2];
-    let mut peaks: [Peaks; 2] = [[(f64::NEG_INFINITY, 0.0); 3]; 2];
     let mut history = Vec::new();
+    history.push(row(&run.sys()?, 0.0, &y, y0c));
     let mut rhs = 0usize;
-    let mut end_reason = EndReason::TimeLimit;
     let mut opt = Options {
         rtol: case.rtol,
-        h_max: case.t_max / 100.0,
+        h_max: 0.01,
         h_init: 0.0,
-        max_steps: 500_000,
+        max_steps: 200_000,
     };
-    let make = |contacts: [Contact; 2], coulomb: Coulomb, bottomed: [bool; 2]| Sys {
-        pkg: *pkg,
-        lims,
-        contacts,
-        g,
-        friction: case.friction,
-        coulomb,
-        pivot,
-        pivot_x0: pivot_world.0,
-        primary,
-        y0c,
-        table: build_table(&contacts, bottomed, case.friction, coulomb),
-        avail: [a0, a1],
-        scale,
-        count: Cell::new(0),
-    };
-    if let Friction::Coulomb(mu) = case.friction {
-        coulomb = decide_coulomb(&make(contacts, coulomb, bottomed), &y, mu);
-    }
-    let mut last_sys = make(contacts, coulomb, bottomed);
-    history.push(row(&last_sys, t, &y));
+    let mut next_check = CHECK_DT;
+    let mut rest_candidate: Option<(f64, f64, f64)> = None;
     let mut phases = 0usize;
-    loop {
+    let mut total_steps = 0usize;
+    let outcome = loop {
         phases += 1;
         if phases > MAX_PHASES {
             return Err(DynamicsError::TooManyPhases(MAX_PHASES));
         }
-        let sys = make(contacts, coulomb, bottomed);
-        let seg = integrate(&sys, t, y, case.t_max, &opt)?;
-        rhs += sys.count.get();
-        for s in &seg.steps {
-            let ys = s.eval(s.t1());
-            history.push(row(&sys, s.t1(), &ys));
-            let e = sys.eval(&ys);
-            for i in 0..2 {
-                if e.d[i] > tracks[i].max_d {
-                    tracks[i].max_d = e.d[i];
-                    tracks[i].theta_at_max = Sys::own(i, ys[2]);
+        let sys = run.sys()?;
+        let t_end = next_check.min(case.t_max);
+        let seg = match integrate(&sys, t, y, t_end, &opt) {
+            Ok(s) => s,
+            Err(super::ode::OdeError::TooManySteps(..)) => {
+                break Outcome::DidNotFinish {
+                    reason: format!("the step budget ran out at t = {t:.4} s"),
                 }
             }
+            Err(err) => return Err(err.into()),
+        };
+        rhs += sys.count.get();
+        total_steps += seg.steps.len();
+        for s in &seg.steps {
+            let ys = s.eval(s.t1());
+            history.push(row(&sys, s.t1(), &ys, y0c));
+            run.track(&sys.eval(&ys));
         }
-        let secondary_started = tracks[1 - primary].t_contact.is_some();
-        let window = if secondary_started && !both { 1 } else { 0 };
-        update_peaks(&mut peaks[window], &sys, &seg.steps);
+        run.peaks(&sys, &seg.steps);
         t = seg.t;
         y = seg.y;
         opt.h_init = seg.h_next;
         let e = sys.eval(&y);
-        for i in 0..2 {
-            if e.d[i] > tracks[i].max_d {
-                tracks[i].max_d = e.d[i];
-                tracks[i].theta_at_max = Sys::own(i, y[2]);
-            }
-        }
-        let ev = match seg.end {
+        run.track(&e);
+        let evs = match seg.end {
             End::TimeLimit => {
-                last_sys = sys;
-                break;
-            }
-            End::Event(k) => sys.table[k],
-        };
-        let mut stop = false;
-        match ev {
-            Ev::Contact(i, kind) => {
-                if kind == ContactEvent::Reload && tracks[i].t_contact.is_none() {
-                    tracks[i].t_contact = Some(t);
-                    tracks[i].theta_contact = Sys::own(i, y[2]);
-                    tracks[i].v_contact = e.dd[i];
-                    tracks[i].om_contact = y[5];
-                }
-                contacts[i].apply(kind, lims[i], Sys::own(i, y[2]), e.d[i]);
-                let mut separated = kind == ContactEvent::Separate;
-                if kind == ContactEvent::Turn && contacts[i].rigid() {
-                    // rigid unloading: held at d_max if the motion presses on, else free
-                    let mut trial = contacts;
-                    trial[i].phase = Phase::Held;
-                    let mut tsys = make(trial, coulomb, bottomed);
-                    let r = tsys.eval(&y).reaction[i];
-                    // with unlimited (Stick) or large friction the rigid contact can be
-                    // inconsistent (Painlevé): no reaction >= 0 with friction, yet the free
-                    // motion presses on. Then the frictionless decision is taken, and the held
-                    // contact may carry a small tension until it reloads or releases.
-                    tsys.friction = Friction::None;
-                    let r_free = tsys.eval(&y).reaction[i];
-                    if r > 0.0 || r_free > 0.0 {
-                        contacts[i].phase = Phase::Held;
-                    } else {
-                        separated = true;
-                    }
-                }
-                if separated {
-                    tracks[i].t_sep = Some(t);
-                    tracks[i].rebound = Some(-e.dd[i]);
-                    let other = 1 - i;
-                    let other_free = e.f[other] <= 0.0
-                        || contacts[other].phase == Phase::Elastic
-                            && e.d[other] <= contacts[other].d_sep();
-                    if (secondary_started || both) && other_free {
-                        end_reason = EndReason::Separation;
-                        stop = true;
-                    }
-                }
-                if kind == ContactEvent::Reload || kind == ContactEvent::Recontact {
-                    tracks[i].t_sep = None;
-                }
-            }
-            Ev::HeldCrush(i) => {
-                contacts[i].phase = Phase::Plastic;
-                tracks[i].t_sep = None;
-            }
-            Ev::HeldRelease(i) => {
-                contacts[i].phase = Phase::Elastic;
-                tracks[i].t_sep = Some(t);
-                tracks[i].rebound = Some(-e.dd[i]);
-                let other = 1 - i;
-                let other_free = e.f[other] <= 0.0;
-                if (secondary_started || both) && other_free {
-                    end_reason = EndReason::Separation;
-                    stop = true;
-                }
-            }
-            Ev::Bottom(i) => {
-                bottomed[i] = true;
-                tracks[i].bottoming = Some(Bottoming {
-                    time: t,
-                    crush: e.d[i],
-                });
-                end_reason = EndReason::Bottomed;
-                stop = true;
-            }
-            Ev::Rest(i) => {
-                // the rebound stopped while still in contact (not the apex of a bounce in flight)
-                let sec = 1 - primary;
-                let after_secondary = secondary_started && (i == sec || both);
-                let primary_settles =
-                    !secondary_started && i == primary && y[5] * sign(primary) >= 0.0;
-                if e.f[i] > 0.0 && (after_secondary || primary_settles) {
-                    tracks[i].rested = true;
-                    end_reason = EndReason::Rest;
-                    stop = true;
-                }
-            }
-            Ev::Unstick | Ev::SlipZero(_) => {
-                if let Friction::Coulomb(mu) = case.friction {
-                    coulomb = match ev {
-                        Ev::Unstick => Coulomb::Slip(-e.t_req.signum()),
-                        _ => decide_coulomb(&sys, &y, mu),
+                if t >= case.t_max {
+                    break Outcome::DidNotFinish {
+                        reason: format!("the time limit of {} s was reached", case.t_max),
                     };
                 }
+                if total_steps > 2_000_000 {
+                    break Outcome::DidNotFinish {
+                        reason: format!("the step budget ran out at t = {t:.4} s"),
+                    };
+                }
+                next_check = t + CHECK_DT;
+                // no contact left and none possible (no gravity)
+                let free = e.l.iter().all(|l| l.f <= 0.0);
+                if free && g == 0.0 && y[4] > 0.0 && y[1] > reach {
+                    for i in 0..2 {
+                        if run.open[i].is_some() {
+                            run.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
+                        }
+                    }
+                    break Outcome::Away;
+                }
+                let settled = run.lc.iter().all(|l| l.mode == Mode::Elastic)
+                    && kinetic(pkg, &y) < 1e-4 * e0
+                    && (e.normal - m * g).abs() < 0.02 * m * G0
+                    && e.acc[2].abs() * (pkg.top_end_x - pkg.bottom_end_x) < 0.02 * G0
+                    && g > 0.0;
+                if settled {
+                    match rest_candidate {
+                        None => rest_candidate = Some((t, y[2], y[1])),
+                        Some((tc, pc, yc)) => {
+                            if t - tc >= 0.05 {
+                                if (y[2] - pc).abs() < 1e-4 && (y[1] - yc).abs() < 1e-5 * lscale
+                                {
+                                    break Outcome::Rest;
+                                }
+                                rest_candidate = Some((t, y[2], y[1]));
+                            }
+                        }
+                    }
+                } else {
+                    rest_candidate = None;
+                }
+                continue;
+            }
+            End::Event(k) => std::iter::once(k)
+                .chain(seg.also.iter().copied())
+                .map(|k| sys.table[k])
+                .collect::<Vec<_>>(),
+        };
+        rest_candidate = None;
+        let mut stop = None;
+        for ev in evs {
+            if let Some(o) = run.handle(ev, t, &mut y, &e)? {
+                stop = Some(o);
+                break;
             }
         }
-        if stop {
-            last_sys = make(contacts, coulomb, bottomed);
-            break;
+        if let Some(o) = stop {
+            break o;
+        }
+    };
+    if !outcome.finished() || outcome == Outcome::Rest {
+        let end = if outcome.finished() {
+            EndReason::PulseEnd
+        } else {
+            EndReason::DidNotFinish
+        };
+        for i in 0..2 {
+            if run.open[i].is_some() {
+                run.close_impact(i, t, end, None);
+            }
         }
     }
-    let sys = last_sys;
+    history.push(row(&run.sys()?, t, &y, y0c));
+    // energy, each term on its own
+    let sys = run.sys()?;
     let e = sys.eval(&y);
-    let elastic = contacts[0].elastic_energy(e.f[0]) + contacts[1].elastic_energy(e.f[1]);
-    let absorbed = y[6] + y[7];
+    let mut elastic = 0.0;
+    let mut recoverable_now = 0.0;
+    for i in 0..2 {
+        match run.lc[i].mode {
+            Mode::Elastic => elastic += e.l[i].face.energy,
+            Mode::Crushing => {
+                let k = run.k_deck[i].max(
+                    run.views[i].z(e.l[i].th, e.l[i].d, 0.0)
+                        * run.views[i].tangent(e.l[i].th, e.l[i].d),
+                );
+                let r = e.l[i].f * e.l[i].f / (2.0 * k);
+                elastic += r;
+                recoverable_now += r;
+            }
+        }
+    }
     let energy = EnergyBalance {
         initial: e0,
-        plastic: absorbed - elastic,
+        plastic: y[6] + y[7] + run.carried_in - run.left_at_turns - recoverable_now,
         elastic,
-        kinetic: 0.5 * m * (y[3] * y[3] + y[4] * y[4]) + 0.5 * pkg.inertia_cg * y[5] * y[5],
+        damping: y[8],
+        kinetic: kinetic(pkg, &y),
         potential_change: m * g * (y[1] - y0c),
-        friction: y[9],
-        arm_mismatch: y[8] - absorbed,
+        friction: y[9] + run.impulse_loss,
+        transition: 0.0,
         ..Default::default()
     }
     .close();
-    let mut order: Vec<usize> = (0..2).filter(|&i| tracks[i].t_contact.is_some()).collect();
-    order.sort_by(|&a, &b| {
-        let (ta, tb) = (tracks[a].t_contact, tracks[b].t_contact);
-        ta.partial_cmp(&tb).unwrap_or(std::cmp::Ordering::Equal)
-    });
-    if order.first() != Some(&primary) {
-        order.retain(|&i| i != primary);
-        order.insert(0, primary);
-    }
-    let impacts = order
-        .iter()
-        .enumerate()
-        .map(|(w, &i)| {
-            let tr = tracks[i];
-            let pk = if both { peaks[0] } else { peaks[w.min(1)] };
-            let t0 = tr.t_contact.unwrap_or(0.0);
-            let t_end = tr.t_sep.unwrap_or(t);
-            let end = if tr.t_sep.is_some() {
-                EndReason::Separation
-            } else if tr.rested {
-                EndReason::Rest
-            } else {
-                end_reason
-            };
-            let (ext, int) = lims[i].crush_split(tr.theta_at_max, tr.max_d.max(0.0));
-            ImpactSummary {
-                limiter: if i == 0 {
-                    Limiter::Top
-                } else {
-                    Limiter::Bottom
-                },
-                t_contact: t0,
-                theta_contact: tr.theta_contact,
-                peak_g: pk[0].0 / G0,
-                peak_decel: pk[0].0,
-                t_peak: pk[0].1,
-                peak_g_top_end: pk[1].0 / G0,
-                peak_g_bottom_end: pk[2].0 / G0,
-                max_crush: tr.max_d.max(0.0),
-                max_crush_ext: ext,
-                max_crush_int: int,
-                duration: t_end - t0,
-                end,
-                contact_velocity: tr.v_contact,
-                angular_velocity: tr.om_contact,
-                rebound_velocity: tr.rebound,
-                bottoming: tr.bottoming,
+    energy.check()?;
+    let impacts = run
+        .impacts
+        .into_iter()
+        .map(|o| {
+            let mut s = o.summary;
+            let (ext, int) = views[o.limiter]
+                .lim
+                .crush_split(super::face::fold(s.theta_at_max).0, s.max_crush.max(0.0));
+            s.max_crush_ext = ext;
+            s.max_crush_int = int;
+            if !s.available_at_max.is_finite() {
+                s.available_at_max = views[o.limiter].available(s.theta_at_max);
             }
+            s
         })
         .collect();
     Ok(Response {
@@ -778,32 +982,27 @@ pub fn planar_drop(
         impacts,
         energy,
         rhs_evaluations: rhs,
+        outcome,
+        events: run.events,
+        warnings: run.warnings,
     })
 }
 
-/// +1 for the top limiter, -1 for the bottom: phi' * sign > 0 lowers that limiter's end.
-fn sign(i: usize) -> f64 {
-    if i == 0 {
-        1.0
-    } else {
-        -1.0
-    }
-}
-
-fn row(sys: &Sys<'_>, t: f64, y: &[f64; 10]) -> HistoryRow {
+fn row(sys: &Sys<'_>, t: f64, y: &[f64; 10], y0c: f64) -> HistoryRow {
     let e = sys.eval(y);
     HistoryRow {
         t,
         x: y[0],
-        y: y[1] - sys.y0c,
+        y: y[1] - y0c,
         vx: y[3],
         vy: y[4],
         ax_g: e.acc[0] / G0,
         ay_g: e.acc[1] / G0,
+        reading_g: e.normal / (sys.pkg.mass * G0),
         phi: y[2],
         omega: y[5],
         alpha: e.acc[2],
-        approach: e.d,
-        force: e.f,
+        approach: [e.l[0].d, e.l[1].d],
+        force: [e.l[0].f, e.l[1].f],
     }
 }

@@ -14,23 +14,56 @@ pub enum Limiter {
     Both,
 }
 
-/// How an impact (or the run) ended.
+/// How an impact ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EndReason {
-    /// the force fell to zero on the unloading line while moving away (rebound)
+    /// the limiter left the target (its force fell to zero on the unloading line)
     Separation,
-    /// the rebound stopped on the elastic line (crush rate back to zero): the package is at rest
-    /// up to an undamped elastic oscillation
+    /// the pulse is over while the limiter stays on the target: after the maximum crush its
+    /// force fell below the package's weight (what follows is resting contact, not impact)
+    PulseEnd,
+    /// the rebound stopped on the elastic line (single-impact and paper models: the impact they
+    /// describe is over)
     Rest,
     /// the paper model's step ended (max primary crush, step 1 of section 6)
     StepEnd,
-    /// the time limit was reached
-    TimeLimit,
-    /// the crush reached the available crush: the overpack meets the target through the limiter
-    /// and the static curve ends; the run stops there (what follows is a rigid impact the model
-    /// does not describe)
+    /// the run stopped before the impact ended (see [`Outcome::DidNotFinish`])
+    DidNotFinish,
+    /// the crush reached the available crush at the limiter's current angle: the overpack meets
+    /// the target through the limiter and the static curve ends; the run stops there (what
+    /// follows is a rigid impact the model does not describe)
     Bottomed,
+}
+
+/// How the whole run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// the package came to rest on the target (planar model: no limiter crushing, kinetic
+    /// energy below 1e-4 of the drop energy and the package in equilibrium, at two checks
+    /// 50 ms apart)
+    Rest,
+    /// no contact left and none possible (no gravity: the package moves away)
+    Away,
+    /// the impact the model describes is over (single-impact and paper models: separation or
+    /// the rebound stopping on the elastic line)
+    ImpactOver,
+    /// a limiter bottomed out (see [`Bottoming`]); the run stops there
+    Bottomed,
+    /// the run reached a time or step limit before any of the above: **did not finish**, never
+    /// a pass or a fail of the acceptance criteria
+    DidNotFinish {
+        /// which limit
+        reason: String,
+    },
+}
+
+impl Outcome {
+    /// True unless the run did not finish.
+    pub fn finished(&self) -> bool {
+        !matches!(self, Outcome::DidNotFinish { .. })
+    }
 }
 
 /// Crush reaching the available crush (the overpack meets the target through the limiter).
@@ -42,77 +75,143 @@ pub struct Bottoming {
     pub crush: f64,
 }
 
-/// Summary of one impact.
+/// The order of an impact in the event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpactKind {
+    /// the first impact (the lower limiter; both limiters in a side drop)
+    Primary,
+    /// the other limiter's first impact (slapdown)
+    Secondary,
+    /// a third or later impact: a limiter striking again after a rebound or a reload
+    Later,
+}
+
+/// Summary of one impact: one limiter's contact pulse, from its contact (or the reload that
+/// starts it) to its separation or the end of its pulse.
+///
+/// Decelerations are **accelerometer readings**: the vertical contact force over the weight,
+/// z F / (M g), at the CG, and at each end that plus the rigid-body rotation terms (the
+/// vertical component of alpha x r - omega^2 r), in g. The kinematic acceleration (one g less
+/// at the CG) is in the history.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ImpactSummary {
     /// which limiter
     pub limiter: Limiter,
+    /// primary, secondary or later
+    pub kind: ImpactKind,
     /// time of its first contact (s, from the first contact of the event)
     pub t_contact: f64,
     /// own angle of the limiter at its first contact (rad)
     pub theta_contact: f64,
-    /// peak rigid-body deceleration at the CG in this impact's window (g): the vertical
-    /// acceleration of the CG, positive up. Windows: the primary's runs from first contact to the
-    /// secondary's first contact (or the end), the secondary's from then to the end; in the
-    /// paper model they are step 1 and step 3.
+    /// peak deceleration at the CG during this impact's pulse (g): the peak of the total vertical
+    /// contact force over the weight, sum z F / (M g)
     pub peak_g: f64,
-    /// the same in m/s^2
+    /// the same in m/s^2 (peak_g x g0)
     pub peak_decel: f64,
     /// time of the CG peak (s)
     pub t_peak: f64,
-    /// peak deceleration at the top end (g), vertical component of a_cg + alpha x r - omega^2 r
+    /// peak deceleration at the top end (g): (vertical acceleration there + g) / g
     pub peak_g_top_end: f64,
     /// peak deceleration at the bottom end (g)
     pub peak_g_bottom_end: f64,
-    /// maximum total crush (m)
+    /// maximum total crush (m) of this limiter during the impact, measured from its virgin
+    /// envelope's lowest point at the current angle
     pub max_crush: f64,
+    /// own angle at the maximum crush (rad)
+    pub theta_at_max: f64,
+    /// available crush at the own angle of the maximum crush (m)
+    pub available_at_max: f64,
+    /// smallest margin (available crush at the instantaneous angle minus the crush, m) during
+    /// the impact
+    pub crush_margin: f64,
     /// external interface crush at the maximum (m)
     pub max_crush_ext: f64,
     /// internal interface crush at the maximum (m)
     pub max_crush_int: f64,
-    /// impact duration (s): first contact to separation, rest or the end of the run (paper
-    /// model primary: the length of step 1, first contact to maximum crush)
+    /// impulse duration (s): contact to separation, or to the end of its pulse while the
+    /// package rests (paper model primary: the length of step 1, first contact to maximum
+    /// crush)
     pub duration: f64,
     /// how the impact ended
     pub end: EndReason,
-    /// crush rate of the limiter's lowest point at first contact (m/s, positive approaching):
-    /// the vertical velocity of the end at contact
+    /// approach rate of the limiter at first contact (m/s, positive approaching)
     pub contact_velocity: f64,
     /// angular velocity d(phi)/dt at first contact (rad/s; phi positive with the top end lower)
     pub angular_velocity: f64,
-    /// upward velocity of the limiter's lowest point at separation (m/s), if it separated
+    /// upward velocity of the limiter at separation (m/s), if it separated
     pub rebound_velocity: Option<f64>,
+    /// rebound over contact velocity, if it separated
+    pub restitution: Option<f64>,
     /// bottoming, if the crush reached the available crush
     pub bottoming: Option<Bottoming>,
 }
 
-/// Energy bookkeeping (J): initial = plastic + elastic + kinetic + potential_change + friction
-/// + arm_mismatch + transition_loss + residual.
+impl ImpactSummary {
+    /// A summary with the identification filled and every measure at its neutral start.
+    pub fn start(limiter: Limiter, kind: ImpactKind, t: f64, theta: f64) -> Self {
+        ImpactSummary {
+            limiter,
+            kind,
+            t_contact: t,
+            theta_contact: theta,
+            peak_g: 0.0,
+            peak_decel: 0.0,
+            t_peak: t,
+            peak_g_top_end: f64::NEG_INFINITY,
+            peak_g_bottom_end: f64::NEG_INFINITY,
+            max_crush: 0.0,
+            theta_at_max: theta,
+            available_at_max: f64::NAN,
+            crush_margin: f64::INFINITY,
+            max_crush_ext: 0.0,
+            max_crush_int: 0.0,
+            duration: 0.0,
+            end: EndReason::DidNotFinish,
+            contact_velocity: 0.0,
+            angular_velocity: 0.0,
+            rebound_velocity: None,
+            restitution: None,
+            bottoming: None,
+        }
+    }
+}
+
+/// Energy bookkeeping (J). Every term is computed on its own:
+///
+/// initial = plastic + elastic + damping + kinetic + potential_change + friction + transition
+///           + residual,
+///
+/// and `residual` is what the integration leaves over: a run whose |residual| exceeds
+/// [`ENERGY_TOLERANCE`] of the drop energy is an error ([`DynamicsError::EnergyBalance`](super::DynamicsError::EnergyBalance)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct EnergyBalance {
     /// kinetic energy at first contact, 1/2 M V0^2
     pub initial: f64,
-    /// absorbed by crushing: work of the contact forces minus the recoverable elastic energy
+    /// dissipated by crushing: the work of the contact forces on their own approach rates
+    /// while crushing, less the recoverable energy left on the unloading line at each turn
     pub plastic: f64,
-    /// stored on the unloading lines at the end, sum F^2 / (2 k_u)
+    /// recoverable energy stored in the limiters at the end (unloading lines)
     pub elastic: f64,
+    /// dissipated on the unloading lines (their damping)
+    pub damping: f64,
     /// translational + rotational kinetic energy at the end
     pub kinetic: f64,
     /// M g (Y_end - Y_0): change of potential energy (negative when the CG went down)
     pub potential_change: f64,
-    /// dissipated by friction at the target
+    /// dissipated by friction at the target, the integral of -T v_slip (>= 0)
     pub friction: f64,
-    /// work removed from the body by the contact forces minus the work absorbed by the limiters
-    /// (non-zero when the contact arm is not the horizontal offset of the lowest point)
-    pub arm_mismatch: f64,
-    /// energy discarded by the paper model between its steps (elastic energy at the end of
-    /// step 1, which step 2 restarts without)
-    pub transition_loss: f64,
-    /// what is left: the integration error
+    /// energy the paper model's step changes discard (step 1 -> 2: the primary's springback
+    /// energy and, with the carried spin, the pivot's catch); zero for the other models
+    pub transition: f64,
+    /// initial minus all the terms above: the integration error
     pub residual: f64,
     /// |residual| / initial
     pub relative_residual: f64,
 }
+
+/// Largest |residual| / initial accepted (0.1 % of the drop energy).
+pub const ENERGY_TOLERANCE: f64 = 1e-3;
 
 impl EnergyBalance {
     /// Fill `residual` and `relative_residual` from the other terms.
@@ -120,11 +219,11 @@ impl EnergyBalance {
         self.residual = self.initial
             - (self.plastic
                 + self.elastic
+                + self.damping
                 + self.kinetic
                 + self.potential_change
                 + self.friction
-                + self.arm_mismatch
-                + self.transition_loss);
+                + self.transition);
         self.relative_residual = if self.initial > 0.0 {
             self.residual.abs() / self.initial
         } else {
@@ -132,7 +231,70 @@ impl EnergyBalance {
         };
         self
     }
+
+    /// Ok when the balance closes within [`ENERGY_TOLERANCE`] and no dissipation is negative
+    /// (beyond the same tolerance).
+    pub fn check(&self) -> Result<(), super::DynamicsError> {
+        let tol = ENERGY_TOLERANCE * self.initial.abs().max(1e-300);
+        let bad = |name: &'static str, v: f64| super::DynamicsError::EnergyBalance {
+            term: name,
+            value: v,
+            initial: self.initial,
+        };
+        if !self.residual.is_finite() || self.residual.abs() > tol {
+            return Err(bad("residual", self.residual));
+        }
+        for (name, v) in [
+            ("plastic", self.plastic),
+            ("damping", self.damping),
+            ("friction", self.friction),
+        ] {
+            if v < -tol {
+                return Err(bad(name, v));
+            }
+        }
+        Ok(())
+    }
 }
+
+/// One located event of a run (the event log).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EventRecord {
+    /// time (s)
+    pub t: f64,
+    /// what happened ("contact", "turn", "reload", "separation", "pulse end", "bottoming",
+    /// "stick", "slip", ...)
+    pub kind: String,
+    /// which limiter, if one
+    pub limiter: Option<Limiter>,
+}
+
+/// Something the user should know about a run that did not stop it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Warning {
+    /// the deck's unloading stiffness was softer than the curve's tangent at the turn (lock-up);
+    /// the tangent was used, so the line returns no more than the curve stored
+    UnloadingStiffened {
+        /// which limiter
+        limiter: Limiter,
+        /// the deck's stiffness (N/m)
+        deck: f64,
+        /// the stiffness used (N/m)
+        used: f64,
+    },
+    /// an impact rebounded with a restitution above [`RESTITUTION_WARNING`]: honeycomb gives
+    /// back little, so check the unloading stiffness
+    HighRestitution {
+        /// which limiter
+        limiter: Limiter,
+        /// rebound over contact velocity
+        restitution: f64,
+    },
+}
+
+/// Restitution above which a rebound is flagged (honeycomb returns little energy).
+pub const RESTITUTION_WARNING: f64 = 0.3;
 
 /// One row of the time history (SI; accelerations in g). Time from the first contact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -149,8 +311,11 @@ pub struct HistoryRow {
     pub vy: f64,
     /// horizontal CG acceleration (g)
     pub ax_g: f64,
-    /// vertical CG acceleration (g, positive up = deceleration of the fall)
+    /// vertical CG acceleration (g, positive up = deceleration of the fall): kinematic
     pub ay_g: f64,
+    /// deceleration read at the CG (g): the vertical contact force over the weight,
+    /// sum z F / (M g) (= ay_g + 1 with gravity)
+    pub reading_g: f64,
     /// axis angle (rad, positive with the top end lower; for a single impact, the striking
     /// limiter's own angle)
     pub phi: f64,
@@ -183,12 +348,18 @@ pub struct Response {
     pub kind: ResponseKind,
     /// time history (accepted integrator steps and every event)
     pub history: Vec<HistoryRow>,
-    /// impacts in order: primary, then secondary if any
+    /// impacts in order of their first contact: primary, secondary, later impacts
     pub impacts: Vec<ImpactSummary>,
     /// energy bookkeeping at the end of the run
     pub energy: EnergyBalance,
     /// number of right-hand-side evaluations (cost)
     pub rhs_evaluations: usize,
+    /// how the run ended
+    pub outcome: Outcome,
+    /// every located event, in time order
+    pub events: Vec<EventRecord>,
+    /// what the user should know (stiffened unloading lines, high restitution)
+    pub warnings: Vec<Warning>,
 }
 
 impl Response {
@@ -203,6 +374,7 @@ impl Response {
             "vy [m/s]",
             "ax [g]",
             "ay [g]",
+            "reading_cg [g]",
             "phi [rad]",
             "omega [rad/s]",
             "alpha [rad/s^2]",
@@ -220,6 +392,7 @@ impl Response {
                 r.vy,
                 r.ax_g,
                 r.ay_g,
+                r.reading_g,
                 r.phi,
                 r.omega,
                 r.alpha,
@@ -239,8 +412,15 @@ impl Response {
         self.impacts.first()
     }
 
-    /// The secondary impact, if any.
+    /// The secondary impact (the other limiter's first), if any.
     pub fn secondary(&self) -> Option<&ImpactSummary> {
-        self.impacts.get(1)
+        self.impacts
+            .iter()
+            .find(|i| i.kind == ImpactKind::Secondary)
+    }
+
+    /// Impacts after the primary and the secondary.
+    pub fn later(&self) -> impl Iterator<Item = &ImpactSummary> {
+        self.impacts.iter().filter(|i| i.kind == ImpactKind::Later)
     }
 }

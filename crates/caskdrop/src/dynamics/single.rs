@@ -4,8 +4,14 @@
 //! M D'' = M g - sum_i F_i(D, D'),  D(0) = 0,  D'(0) = V0 = sqrt(2 g h),
 //!
 //! with F_i = z_i(D') f_i(D) while loading and the elastic line of [`Contact`] below the maximum
-//! crush. The event ends at separation (all forces zero on their unloading lines while moving up)
-//! or at rest (the rebound stops on the elastic line), or at the time limit.
+//! crush. The impact ends at separation (all forces zero on their unloading lines while moving
+//! up) or at rest (the rebound stops on the elastic line); a run that reaches the time limit did
+//! not finish. The deceleration reported is the accelerometer's: sum F / (M g).
+//!
+//! With `spin` (the paper model's carried spin, step 1) the single limiter's force also turns the
+//! package about its CG: I w' = -F a (w the own-angle rate, a the contact arm), and D is the crush
+//! at the line of action, D' = v + a w with v the CG's downward speed, so that
+//! D'' = g - F/M - F a^2 / I + w a'(D) D': the force's work is F D' and the energy is conserved.
 
 use std::cell::Cell;
 
@@ -13,7 +19,8 @@ use super::case::{DropCase, DynamicsError};
 use super::contact::{event_direction, Contact, ContactEvent, Phase};
 use super::ode::{integrate, max_over, Direction, End, OdeSystem, Options, MAX_EVENTS};
 use super::response::{
-    Bottoming, EndReason, EnergyBalance, HistoryRow, ImpactSummary, Limiter, Response, ResponseKind,
+    Bottoming, EndReason, EnergyBalance, EventRecord, HistoryRow, ImpactKind, ImpactSummary,
+    Limiter, Outcome, Response, ResponseKind, Warning, RESTITUTION_WARNING,
 };
 use super::LimiterModel;
 use crate::units::G0;
@@ -40,10 +47,12 @@ struct Sys<'a, 'b> {
     strikers: &'b [Striker<'a>],
     contacts: Vec<Contact>,
     mass: f64,
+    /// transverse inertia about the CG when the striker's force also turns the package
+    spin: Option<f64>,
     g: f64,
     table: Vec<Ev>,
     avail: Vec<f64>,
-    scale: [f64; 5],
+    scale: [f64; 6],
     count: Cell<usize>,
 }
 
@@ -56,8 +65,27 @@ impl Sys<'_, '_> {
     }
 }
 
-impl OdeSystem<5> for Sys<'_, '_> {
-    fn rhs(&self, _t: f64, y: &[f64; 5]) -> [f64; 5] {
+impl Sys<'_, '_> {
+    /// Contact arm of the first striker at crush d (m).
+    fn arm(&self, d: f64) -> f64 {
+        let s = &self.strikers[0];
+        s.model.contact_arm(s.theta, d.max(0.0))
+    }
+
+    /// (CG downward speed, own-angle rate) from the state.
+    fn motion(&self, y: &[f64; 6]) -> (f64, f64) {
+        match self.spin {
+            None => (y[1], 0.0),
+            Some(i) => {
+                let w = -y[4] / i;
+                (y[1] - self.arm(y[0]) * w, w)
+            }
+        }
+    }
+}
+
+impl OdeSystem<6> for Sys<'_, '_> {
+    fn rhs(&self, _t: f64, y: &[f64; 6]) -> [f64; 6] {
         self.count.set(self.count.get() + 1);
         let (d, v) = (y[0], y[1]);
         let f0 = self.force(0, d, v);
@@ -66,16 +94,27 @@ impl OdeSystem<5> for Sys<'_, '_> {
         } else {
             0.0
         };
-        // angular impulse about the CG of the contact forces (for the paper model's spin option)
-        let s = &self.strikers[0];
-        let arm = if f0 > 0.0 {
-            s.model.contact_arm(s.theta, d.max(0.0))
+        // angular impulse about the CG of the contact forces
+        let arm = if f0 > 0.0 || self.spin.is_some() {
+            self.arm(d)
         } else {
             0.0
         };
-        [v, self.g - (f0 + f1) / self.mass, f0 * v, f1 * v, f0 * arm]
+        let (vcg, acc) = match self.spin {
+            None => (v, self.g - (f0 + f1) / self.mass),
+            Some(i) => {
+                let w = -y[4] / i;
+                let h = 1e-7 * self.avail[0].abs().max(1e-3);
+                let da = (self.arm(d + h) - self.arm((d - h).max(0.0))) / (d + h - (d - h).max(0.0));
+                (
+                    v - arm * w,
+                    self.g - f0 / self.mass - f0 * arm * arm / i + w * da * v,
+                )
+            }
+        };
+        [v, acc, f0 * v, f1 * v, f0 * arm, vcg]
     }
-    fn events(&self, _t: f64, y: &[f64; 5], g: &mut [f64]) {
+    fn events(&self, _t: f64, y: &[f64; 6], g: &mut [f64]) {
         for (k, ev) in self.table.iter().enumerate() {
             g[k] = match *ev {
                 Ev::Contact(i, kind) => self.contacts[i].event_value(kind, y[0], y[1]),
@@ -94,7 +133,7 @@ impl OdeSystem<5> for Sys<'_, '_> {
             Ev::Rest => Direction::Rising,
         }
     }
-    fn scales(&self) -> [f64; 5] {
+    fn scales(&self) -> [f64; 6] {
         self.scale
     }
 }
@@ -113,7 +152,6 @@ fn build_table(contacts: &[Contact], bottomed: &[bool]) -> Vec<Ev> {
     {
         t.push(Ev::Rest);
     }
-    t.truncate(MAX_EVENTS);
     t
 }
 
@@ -154,7 +192,9 @@ pub fn single_impact(
     limiter: Limiter,
     case: &DropCase,
 ) -> Result<Response, DynamicsError> {
-    run(mass, strikers, limiter, case, false).map(|r| r.response)
+    let r = run(mass, strikers, limiter, case, false, None)?;
+    r.response.energy.check()?;
+    Ok(r.response)
 }
 
 /// The end state of a single-impact run (used by the paper's step 1).
@@ -164,8 +204,14 @@ pub(crate) struct SingleRun {
     pub t: f64,
     /// crush at the end
     pub d: f64,
-    /// angular impulse about the CG of the first striker's force, integral of F arm dt (N m s)
-    pub angular_impulse: f64,
+    /// CG downward speed at the end (m/s)
+    pub v_cg: f64,
+    /// own-angle rate at the end (rad/s; non-zero with spin only)
+    pub w: f64,
+    /// contact arm at the end (m)
+    pub arm: f64,
+    /// CG drop since first contact (m)
+    pub drop: f64,
     /// plastic memory of each striker at the end
     pub contacts: Vec<Contact>,
     /// bottoming flags per striker
@@ -173,21 +219,22 @@ pub(crate) struct SingleRun {
 }
 
 /// Single impact; with `stop_at_turn` it stops at the first maximum of the crush (D' = 0), the
-/// end of the paper's step 1.
+/// end of the paper's step 1; with `spin` = Some(I_cg) the force also turns the package.
 pub(crate) fn run(
     mass: f64,
     strikers: &[Striker<'_>],
     limiter: Limiter,
     case: &DropCase,
     stop_at_turn: bool,
+    spin: Option<f64>,
 ) -> Result<SingleRun, DynamicsError> {
     super::case::check("mass", mass, mass > 0.0, "positive")?;
     case.validate()?;
-    if strikers.is_empty() || strikers.len() > 2 {
+    if strikers.is_empty() || strikers.len() > 2 || (spin.is_some() && strikers.len() > 1) {
         return Err(DynamicsError::Invalid {
             name: "number of striking limiters",
             value: strikers.len() as f64,
-            must: "1 or 2",
+            must: "1 or 2 (1 with spin)",
         });
     }
     let mut avail = Vec::new();
@@ -206,50 +253,70 @@ pub(crate) fn run(
     let mut bottomed = vec![false; strikers.len()];
     let mut bottoming: Option<Bottoming> = None;
     let dscale = avail.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-3);
-    let scale = [dscale, v0, e0, e0, mass * v0 * dscale];
+    let scale = [dscale, v0, e0, e0, mass * v0 * dscale, dscale];
     let mut opt = Options {
         rtol: case.rtol,
-        h_max: case.t_max / 50.0,
+        h_max: 0.01,
         h_init: 0.0,
         max_steps: 200_000,
     };
     let mut t = 0.0;
-    let mut y = [0.0, v0, 0.0, 0.0, 0.0];
+    let mut y = [0.0, v0, 0.0, 0.0, 0.0, 0.0];
     let mut history = Vec::new();
+    let mut events = vec![EventRecord {
+        t: 0.0,
+        kind: "contact".into(),
+        limiter: Some(limiter),
+    }];
     let mut peak = (0.0, f64::NEG_INFINITY);
     let mut rhs = 0usize;
-    let mut end_reason = EndReason::TimeLimit;
+    let mut end_reason = EndReason::DidNotFinish;
+    let mut outcome = Outcome::DidNotFinish {
+        reason: format!("the time limit of {} s was reached", case.t_max),
+    };
     let mut rebound = None;
     let mut max_crush = 0.0f64;
     let mut phases = 0usize;
+    let make = |contacts: &[Contact], bottomed: &[bool]| Sys {
+        strikers,
+        contacts: contacts.to_vec(),
+        mass,
+        spin,
+        g,
+        table: build_table(contacts, bottomed),
+        avail: avail.clone(),
+        scale,
+        count: Cell::new(0),
+    };
     loop {
         phases += 1;
         if phases > MAX_PHASES {
             return Err(DynamicsError::TooManyPhases(MAX_PHASES));
         }
-        let table = build_table(&contacts, &bottomed);
-        let sys = Sys {
-            strikers,
-            contacts: contacts.clone(),
-            mass,
-            g,
-            table,
-            avail: avail.clone(),
-            scale,
-            count: Cell::new(0),
-        };
+        let sys = make(&contacts, &bottomed);
+        if sys.table.len() > MAX_EVENTS {
+            return Err(DynamicsError::TooManyEvents(sys.table.len(), MAX_EVENTS));
+        }
         if history.is_empty() {
             history.push(row(&sys, t, &y));
         }
-        let seg = integrate(&sys, t, y, case.t_max, &opt)?;
+        let seg = match integrate(&sys, t, y, case.t_max, &opt) {
+            Ok(s) => s,
+            Err(super::ode::OdeError::TooManySteps(..)) => {
+                outcome = Outcome::DidNotFinish {
+                    reason: format!("the step budget ran out at t = {t:.4} s"),
+                };
+                break;
+            }
+            Err(e) => return Err(e.into()),
+        };
         rhs += sys.count.get();
         for s in &seg.steps {
             let ys = s.eval(s.t1());
             history.push(row(&sys, s.t1(), &ys));
             max_crush = max_crush.max(ys[0]);
         }
-        if let Some((tp, _, a)) =
-            max_over(&seg.steps, |_, yy| sys.total_force(yy[0], yy[1]) / mass - g)
+        if let Some((tp, _, a)) = max_over(&seg.steps, |_, yy| sys.total_force(yy[0], yy[1]) / mass)
         {
             if a > peak.1 {
                 peak = (tp, a);
@@ -264,8 +331,20 @@ pub(crate) fn run(
             End::Event(k) => match sys.table[k] {
                 Ev::Contact(i, kind) => {
                     contacts[i].apply(kind, strikers[i].model, strikers[i].theta, y[0]);
+                    let name = match kind {
+                        ContactEvent::Turn => "turn",
+                        ContactEvent::Reload => "reload",
+                        ContactEvent::Separate => "separation",
+                        ContactEvent::Recontact => "contact",
+                    };
+                    events.push(EventRecord {
+                        t,
+                        kind: name.into(),
+                        limiter: Some(limiter),
+                    });
                     if stop_at_turn && kind == ContactEvent::Turn {
                         end_reason = EndReason::StepEnd;
+                        outcome = Outcome::ImpactOver;
                         break;
                     }
                     let separated = kind == ContactEvent::Separate
@@ -276,6 +355,7 @@ pub(crate) fn run(
                             .all(|c| c.f_max <= 0.0 || y[0] <= c.d_sep() + 1e-12 * dscale)
                     {
                         end_reason = EndReason::Separation;
+                        outcome = Outcome::ImpactOver;
                         rebound = Some(-y[1]);
                         break;
                     }
@@ -288,53 +368,99 @@ pub(crate) fn run(
                             crush: y[0],
                         });
                     }
+                    events.push(EventRecord {
+                        t,
+                        kind: "bottoming".into(),
+                        limiter: Some(limiter),
+                    });
                     end_reason = EndReason::Bottomed;
+                    outcome = Outcome::Bottomed;
                     break;
                 }
                 Ev::Rest => {
                     end_reason = EndReason::Rest;
+                    outcome = Outcome::ImpactOver;
                     break;
                 }
             },
         }
     }
-    // energy
+    // energy, each term on its own
+    let sys = make(&contacts, &bottomed);
     let forces: Vec<f64> = (0..contacts.len())
         .map(|i| contacts[i].force(strikers[i].model, strikers[i].theta, y[0], y[1]))
         .collect();
     let elastic: f64 = (0..contacts.len())
-        .map(|i| contacts[i].elastic_energy(forces[i]))
+        .map(|i| match contacts[i].phase {
+            Phase::Elastic => contacts[i].elastic_energy(forces[i]),
+            // still crushing: what the unloading line would give back now
+            Phase::Plastic => {
+                let s = &strikers[i];
+                let z0 = s.model.dynamic_factor(s.theta, y[0], 0.0);
+                let k = contacts[i]
+                    .k_deck
+                    .max(z0 * s.model.force_tangent(s.theta, y[0].max(0.0)));
+                if k.is_finite() {
+                    forces[i] * forces[i] / (2.0 * k)
+                } else {
+                    0.0
+                }
+            }
+        })
         .sum();
+    let (v_cg, w) = sys.motion(&y);
+    let kinetic = 0.5 * mass * v_cg * v_cg + spin.map_or(0.0, |i| 0.5 * i * w * w);
     let energy = EnergyBalance {
         initial: e0,
         plastic: y[2] + y[3] - elastic,
         elastic,
-        kinetic: 0.5 * mass * y[1] * y[1],
-        potential_change: -mass * g * y[0],
+        kinetic,
+        potential_change: -mass * g * y[5],
         ..Default::default()
     }
     .close();
     let (ext, int) = strikers[0].model.crush_split(strikers[0].theta, max_crush);
-    let peak_g = peak.1 / G0;
-    let summary = ImpactSummary {
+    let mut summary = ImpactSummary::start(
         limiter,
-        t_contact: 0.0,
-        theta_contact: strikers[0].theta,
-        peak_g,
-        peak_decel: peak.1,
-        t_peak: peak.0,
-        peak_g_top_end: peak_g,
-        peak_g_bottom_end: peak_g,
-        max_crush,
-        max_crush_ext: ext,
-        max_crush_int: int,
-        duration: t,
-        end: end_reason,
-        contact_velocity: v0,
-        angular_velocity: 0.0,
-        rebound_velocity: rebound,
-        bottoming,
-    };
+        ImpactKind::Primary,
+        0.0,
+        strikers[0].theta,
+    );
+    let peak_g = peak.1 / G0;
+    summary.peak_g = peak_g;
+    summary.peak_decel = peak.1;
+    summary.t_peak = peak.0;
+    summary.peak_g_top_end = peak_g;
+    summary.peak_g_bottom_end = peak_g;
+    summary.max_crush = max_crush;
+    summary.available_at_max = avail.iter().copied().fold(f64::INFINITY, f64::min);
+    summary.crush_margin = summary.available_at_max - max_crush;
+    summary.max_crush_ext = ext;
+    summary.max_crush_int = int;
+    summary.duration = t;
+    summary.end = end_reason;
+    summary.contact_velocity = v0;
+    summary.rebound_velocity = rebound;
+    summary.restitution = rebound.map(|r| r / v0);
+    summary.bottoming = bottoming;
+    let mut warnings = Vec::new();
+    for c in &contacts {
+        if c.k_u > c.k_deck {
+            warnings.push(Warning::UnloadingStiffened {
+                limiter,
+                deck: c.k_deck,
+                used: c.k_u,
+            });
+        }
+    }
+    if let Some(e) = summary.restitution {
+        if e > RESTITUTION_WARNING {
+            warnings.push(Warning::HighRestitution {
+                limiter,
+                restitution: e,
+            });
+        }
+    }
     Ok(SingleRun {
         response: Response {
             kind: ResponseKind::SingleImpact,
@@ -342,36 +468,44 @@ pub(crate) fn run(
             impacts: vec![summary],
             energy,
             rhs_evaluations: rhs,
+            outcome,
+            events,
+            warnings,
         },
         t,
         d: y[0],
-        angular_impulse: y[4],
+        v_cg,
+        w,
+        arm: sys.arm(y[0]),
+        drop: y[5],
         contacts,
         bottomed,
     })
 }
 
-fn row(sys: &Sys<'_, '_>, t: f64, y: &[f64; 5]) -> HistoryRow {
+fn row(sys: &Sys<'_, '_>, t: f64, y: &[f64; 6]) -> HistoryRow {
     let f0 = sys.force(0, y[0], y[1]);
     let f1 = if sys.contacts.len() > 1 {
         sys.force(1, y[0], y[1])
     } else {
         0.0
     };
-    let ay = (f0 + f1) / sys.mass - sys.g;
+    let reading = (f0 + f1) / sys.mass;
+    let (v_cg, w) = sys.motion(y);
     let two = sys.contacts.len() > 1;
     HistoryRow {
         t,
         x: 0.0,
-        y: -y[0],
+        y: -y[5],
         vx: 0.0,
-        vy: -y[1],
+        vy: -v_cg,
         ax_g: 0.0,
-        ay_g: ay / G0,
+        ay_g: (reading - sys.g) / G0,
+        reading_g: reading / G0,
         phi: sys.strikers[0].theta,
-        omega: 0.0,
+        omega: w,
         alpha: 0.0,
-        approach: [y[0], if two { y[0] } else { f64::NAN }],
+        approach: [y[0], if two { y[0] } else { 0.0 }],
         force: [f0, f1],
     }
 }

@@ -15,12 +15,11 @@
 use super::deck_edit::significant;
 use super::lm::{inverse, levenberg_marquardt, normal_equations, LmOptions, LmResult};
 use super::params::{parse_tie, resolve, Param, Tie};
-use super::report::friction_text;
 use super::report::{Quantity, ValidationReport};
 use super::runner::{plan_cases, AccelAt, PlannedCase, Prediction, Runner};
 use super::tests_file::{TestsFile, TABLE1_IDS};
 use super::ValidationError;
-use crate::dynamics::{Friction, Model};
+use crate::dynamics::Model;
 use crate::package::Package;
 use crate::pipeline::DropOptions;
 use crate::report::table::{f, Table};
@@ -94,13 +93,8 @@ pub struct CalibrationSpec {
     pub weights: Weights,
     /// case ids fitted (empty: all of Table 1)
     pub cases: Vec<String>,
-    /// slapdown model
+    /// the dynamic model with its options
     pub model: Model,
-    /// friction at the target (planar model)
-    pub friction: Friction,
-    /// paper model: carry the primary's angular impulse into step 2
-    /// (`DropOptions::paper_carry_spin`)
-    pub paper_carry_spin: bool,
     /// where the compared deceleration is read
     pub accel_at: AccelAt,
     /// solver settings
@@ -122,9 +116,7 @@ impl Default for CalibrationSpec {
             ties: Vec::new(),
             weights: Weights::default(),
             cases: Vec::new(),
-            model: Model::Paper,
-            friction: Friction::None,
-            paper_carry_spin: false,
+            model: Model::default(),
             accel_at: AccelAt::Cg,
             lm: LmOptions::default(),
             starts: vec![1.0, 0.8, 1.25],
@@ -556,8 +548,6 @@ pub fn calibrate(
     let s = tests.test_scale();
     let opts = DropOptions {
         model: spec.model,
-        friction: spec.friction,
-        paper_carry_spin: spec.paper_carry_spin,
         ..DropOptions::default()
     };
     let runner = Runner::with_options(full, cases, s, opts)?.reading_at(spec.accel_at);
@@ -611,8 +601,6 @@ pub fn calibrate(
     let rr = rep_runner.as_ref().unwrap_or(&runner);
     let mut before =
         ValidationReport::new(full, tests, s, spec.model, &rr.cases, rr.predict_base());
-    before.friction = friction_text(spec.friction);
-    before.paper_spin = spec.paper_carry_spin;
     before.accel_at = spec.accel_at;
     let mut after = ValidationReport::new(
         &full_fitted,
@@ -622,8 +610,6 @@ pub fn calibrate(
         &rr.cases,
         rr.predict(&apply(&rr.package, &params, &ties, &sol.x)),
     );
-    after.friction = friction_text(spec.friction);
-    after.paper_spin = spec.paper_carry_spin;
     after.accel_at = spec.accel_at;
     Ok(CalibrationReport {
         params: fitted,

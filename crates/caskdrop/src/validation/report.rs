@@ -220,12 +220,8 @@ pub struct ValidationReport {
     pub source: String,
     /// test-article scale
     pub scale: f64,
-    /// slapdown model
+    /// the dynamic model with its options
     pub model: Model,
-    /// friction at the target (planar model), as text
-    pub friction: String,
-    /// paper model: the primary's angular impulse carried into step 2 (`DropOptions::paper_carry_spin`)
-    pub paper_spin: bool,
     /// where the compared deceleration is read
     pub accel_at: AccelAt,
     /// the cases
@@ -271,8 +267,6 @@ impl ValidationReport {
             source: tests.source.clone(),
             scale,
             model,
-            friction: String::from("none"),
-            paper_spin: false,
             accel_at: AccelAt::Cg,
             summary: summarize(&cases),
             cases,
@@ -283,15 +277,9 @@ impl ValidationReport {
     /// and a flag (bottoming, failed run). Notes: the summary, the source, "geometry inferred".
     pub fn table(&self) -> Table {
         self.table_titled(&format!(
-            "caskdrop validate: {} against Table 1, {} model{}, friction {}, deceleration at the {}, test article at scale {} (9 m drop) scaled to full size",
+            "caskdrop validate: {} against Table 1, {}, deceleration (contact force over weight) at the {}, test article at scale {} (9 m drop) scaled to full size",
             self.package,
-            format!("{:?}", self.model).to_lowercase(),
-            if self.paper_spin && self.model == Model::Paper {
-                " (spin carried into step 2)"
-            } else {
-                ""
-            },
-            self.friction,
+            model_text(&self.model),
             match self.accel_at {
                 AccelAt::Cg => "CG",
                 AccelAt::ImpactEnd => "impact end",
@@ -422,10 +410,18 @@ pub fn validate_at(
     let runner = Runner::with_options(full, cases.clone(), s, *o)?.reading_at(at);
     let preds = runner.predict_base();
     let mut r = ValidationReport::new(full, tests, s, o.model, &cases, preds);
-    r.friction = friction_text(o.friction);
-    r.paper_spin = o.paper_carry_spin;
     r.accel_at = at;
     Ok(r)
+}
+
+/// The model and its options as text: "planar model, friction none", "paper model (spin
+/// carried into step 2)".
+pub fn model_text(m: &Model) -> String {
+    match m {
+        Model::Planar { friction } => format!("planar model, friction {}", friction_text(*friction)),
+        Model::Paper { carry_spin: true } => "paper model (spin carried into step 2)".into(),
+        Model::Paper { carry_spin: false } => "paper model".into(),
+    }
 }
 
 /// Friction as text: none, stick, mu=0.3.

@@ -29,11 +29,12 @@ pub const CGOC_ANGLE_TOLERANCE_DEG: f64 = 0.5;
 /// Where the compared peak deceleration is read (the paper does not say where its
 /// accelerometers were).
 ///
-/// * `Cg`: the CG's vertical rigid-body deceleration, `ImpactSummary::peak_g`.
-/// * `ImpactEnd`: the vertical deceleration a_cg + alpha x r - omega^2 r at the end of the
-///   limiter that crushes in that impact (`peak_g_top_end` / `peak_g_bottom_end`; the CG's for a
-///   side drop, where both limiters crush). Without rotation (end drop, side drop, the paper
-///   model's step 1) it equals the CG's.
+/// Both are accelerometer readings (the vertical acceleration plus g, over g):
+/// * `Cg`: at the CG, the contact force over the weight, `ImpactSummary::peak_g`.
+/// * `ImpactEnd`: at the end of the limiter that crushes in that impact (`peak_g_top_end` /
+///   `peak_g_bottom_end`; the CG's for a side drop, where both limiters crush), the CG's plus
+///   the vertical component of alpha x r - omega^2 r. Without rotation (end drop, side drop, the
+///   paper model's step 1) it equals the CG's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AccelAt {
@@ -186,7 +187,7 @@ pub struct Prediction {
     pub crush_total_in: f64,
     /// external-interface crush (in)
     pub crush_ext_in: f64,
-    /// available crush at the contact angle (in), full size
+    /// available crush at the limiter's own angle of its maximum crush (in), full size
     pub available_in: f64,
     /// impact duration (ms), full size
     pub duration_ms: f64,
@@ -297,7 +298,7 @@ impl Runner {
         let groups = groups
             .into_par_iter()
             .map(|(theta, idx)| {
-                let (lo, hi) = table_range(theta, single);
+                let (lo, hi) = table_range(theta, single, options.model);
                 let areas =
                     PackageAreas::build(&package, lo, hi, options.table_step, options.settings)?;
                 Ok(Group {
@@ -344,7 +345,11 @@ impl Runner {
                         let c = &self.cases[i];
                         let pred = match &r {
                             Err(e) => Err(e.clone()),
-                            Ok((resp, t)) => {
+                            Ok((resp, _)) if !resp.outcome.finished() => Err(format!(
+                                "the drop did not finish ({:?})",
+                                resp.outcome
+                            )),
+                            Ok((resp, _)) => {
                                 let imp = if c.kind == CaseKind::SlapdownSecondary {
                                     resp.secondary()
                                 } else {
@@ -359,24 +364,15 @@ impl Runner {
                                             "primary"
                                         }
                                     )),
-                                    Some(imp) => {
-                                        let model: &dyn crate::dynamics::LimiterModel =
-                                            match imp.limiter {
-                                                crate::dynamics::Limiter::Bottom => t.bottom(),
-                                                _ => &t.top,
-                                            };
-                                        let own = match imp.limiter {
-                                            crate::dynamics::Limiter::Bottom => -imp.theta_contact,
-                                            _ => imp.theta_contact,
-                                        };
-                                        Ok(scale_up(
-                                            imp,
-                                            c.test.external_crush(),
-                                            model.available_crush(own),
-                                            self.scale,
-                                            self.accel_at,
-                                        ))
-                                    }
+                                    // the available crush at the limiter's own angle of its
+                                    // maximum crush, as the dynamics measured it
+                                    Some(imp) => Ok(scale_up(
+                                        imp,
+                                        c.test.external_crush(),
+                                        imp.available_at_max,
+                                        self.scale,
+                                        self.accel_at,
+                                    )),
                                 }
                             }
                         };
