@@ -120,7 +120,7 @@ pub struct DropCase {
 impl DropCase {
     /// A 9 m style drop at `theta` from `height` with defaults: CG-over-corner 67.5 deg, the
     /// planar model without friction, rtol 1e-8, gravity on, t_max 30 s, unloading damping
-    /// ratio 0.1.
+    /// ratio 0.3.
     pub fn new(theta: f64, height: f64) -> Self {
         DropCase {
             theta,
@@ -130,7 +130,7 @@ impl DropCase {
             rtol: 1e-8,
             gravity: true,
             t_max: 30.0,
-            unloading_damping: 0.1,
+            unloading_damping: 0.3,
         }
     }
 

@@ -99,25 +99,17 @@ impl View<'_> {
         }
     }
 
-    /// The crushing contact: f and the line of action a = S' + U_theta / f.
-    pub fn crushing(&self, theta: f64, d: f64) -> Crushing {
+    /// The crushing contact at crush `c`: f(theta, c) and the line of action, the footprint's
+    /// pressure centroid.
+    pub fn crushing(&self, theta: f64, c: f64) -> Crushing {
         let (t, sg) = fold(theta);
-        // at d = 0 while crushing: the right limit f(0+), so that a curve with f(0+) > 0 (a
+        // at c = 0 while crushing: the right limit f(0+), so that a curve with f(0+) > 0 (a
         // constant force) acts from the first instant of contact
-        let dd = d.max(1e-12);
-        let f = self.lim.static_force(t, dd);
-        let s = self.slope(theta);
-        let arm = if f > 0.0 {
-            s + sg * self.lim.crush_energy_slope(t, dd) / f
-        } else {
-            s
-        };
-        Crushing { f, arm }
-    }
-
-    /// Crush energy U(theta, D) (J).
-    pub fn energy(&self, theta: f64, d: f64) -> f64 {
-        self.lim.crush_energy(fold(theta).0, d)
+        let cc = c.max(1e-12);
+        Crushing {
+            f: self.lim.static_force(t, cc),
+            arm: sg * self.lim.contact_arm(t, cc),
+        }
     }
 
     /// Tangent df/dD (N/m).

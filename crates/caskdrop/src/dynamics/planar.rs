@@ -38,6 +38,9 @@ use crate::units::G0;
 /// frequencies (hundreds of rad/s), so it only corrects integration drift.
 const BAUMGARTE: f64 = 20.0;
 
+/// Slip velocity (m/s) above which a stuck Coulomb contact slips.
+const STUCK_SLIP: f64 = 1e-6;
+
 /// Interval (s) of the rest checks.
 const CHECK_DT: f64 = 0.01;
 
@@ -93,6 +96,8 @@ enum Fric {
 enum Ev {
     /// crushing: the approach rate at the line of action falls through zero
     Turn(usize),
+    /// crushing: the envelope leaves the target before the crush turns (a rotation lifts it)
+    Lift(usize),
     /// elastic: the face presses harder than the static curve
     Reload(usize),
     /// elastic: virgin material (not removed by the face's plane) reaches the target
@@ -119,7 +124,7 @@ struct Sys<'a> {
     friction: Friction,
     fric: Fric,
     table: Vec<Ev>,
-    scale: [f64; 10],
+    scale: [f64; 12],
     count: Cell<usize>,
 }
 
@@ -147,6 +152,8 @@ struct LimEval {
 #[derive(Debug, Clone, Copy)]
 struct Eval {
     l: [LimEval; 2],
+    /// each limiter touches the target (crushing, or its face penetrating)
+    touch: [bool; 2],
     /// friction force
     t: f64,
     /// no-slip friction the constraint needs
@@ -159,7 +166,7 @@ struct Eval {
 }
 
 impl Sys<'_> {
-    fn lim_eval(&self, i: usize, y: &[f64; 10]) -> LimEval {
+    fn lim_eval(&self, i: usize, y: &[f64; 12]) -> LimEval {
         let (yc, phi, vy, om) = (y[1], y[2], y[4], y[5]);
         let v = &self.views[i];
         let th = sigma(i) * phi;
@@ -168,17 +175,20 @@ impl Sys<'_> {
         let lc = &self.lc[i];
         match lc.mode {
             Mode::Crushing => {
-                let c = v.crushing(th, d);
-                let va = c.arm * thd - vy;
-                let z = v.z(th, d.max(0.0), va);
-                let f = if d >= 0.0 { z * c.f } else { 0.0 };
+                // the crush c measured where the force acts (integrated from the approach rate
+                // there) sets the force: F = z f(theta, c) at the footprint centroid
+                let c = y[10 + i];
+                let cr = v.crushing(th, c);
+                let va = cr.arm * thd - vy;
+                let z = v.z(th, c.max(0.0), va);
+                let f = if d > 0.0 { z * cr.f } else { 0.0 };
                 LimEval {
                     th,
                     d,
                     f,
-                    h: sigma(i) * c.arm,
+                    h: sigma(i) * cr.arm,
                     va,
-                    f_static: c.f,
+                    f_static: cr.f,
                     face: FaceEval::default(),
                     m_damp: 0.0,
                 }
@@ -215,7 +225,7 @@ impl Sys<'_> {
         }
     }
 
-    fn eval(&self, y: &[f64; 10]) -> Eval {
+    fn eval(&self, y: &[f64; 12]) -> Eval {
         let (yc, vx, vy, om) = (y[1], y[3], y[4], y[5]);
         let m = self.pkg.mass;
         let inertia = self.pkg.inertia_cg;
@@ -227,17 +237,24 @@ impl Sys<'_> {
         // no-slip force: d(v_s)/dt = X'' - Y phi'' - phi' Y' = -beta v_s with
         // X'' = T/M, phi'' = (q - Y T)/I
         let t_req = (-BAUMGARTE * slip_v + om * vy + yc * q / inertia) / (1.0 / m + yc * yc / inertia);
+        // touching the target (geometrically: crushing, or the face penetrating), which holds a
+        // stick constraint also while an unloading face's damped force is clipped to zero
+        let touch = [0, 1].map(|i| match self.lc[i].mode {
+            Mode::Crushing => l[i].d >= 0.0,
+            Mode::Elastic => l[i].face.e_max > 0.0,
+        });
+        let touching = touch[0] || touch[1];
         let t = match (self.friction, self.fric) {
-            (_, Fric::Free) | (Friction::None, _) => 0.0,
-            (_, Fric::Stuck) => {
-                if normal > 0.0 {
-                    t_req
-                } else {
-                    0.0
-                }
+            (Friction::None, _) => 0.0,
+            // slipping: Coulomb friction opposing the actual slip, whatever the state says
+            // (dissipative by construction; the state catches up at the next event)
+            (Friction::Coulomb(mu), _) if slip_v.abs() > STUCK_SLIP => {
+                -slip_v.signum() * mu * normal
             }
             (Friction::Coulomb(mu), Fric::Slip(s)) => -s * mu * normal,
-            (_, Fric::Slip(_)) => 0.0,
+            (Friction::Coulomb(mu), _) => t_req.clamp(-mu * normal, mu * normal),
+            (Friction::Stick, Fric::Stuck) if touching => t_req,
+            (Friction::Stick, _) => 0.0,
         };
         let mut damp_power = 0.0;
         for (i, le) in l.iter().enumerate() {
@@ -247,6 +264,7 @@ impl Sys<'_> {
         }
         Eval {
             l,
+            touch,
             t,
             t_req,
             normal,
@@ -258,7 +276,7 @@ impl Sys<'_> {
 
     /// Vertical readings (g) at the CG, the top end and the bottom end: the vertical
     /// acceleration there plus g, over g0 (the CG's is the contact force over the weight).
-    fn readings(&self, y: &[f64; 10]) -> [f64; 3] {
+    fn readings(&self, y: &[f64; 12]) -> [f64; 3] {
         let e = self.eval(y);
         let (phi, om) = (y[2], y[5]);
         let mut out = [e.acc[1] + self.g, 0.0, 0.0];
@@ -273,13 +291,20 @@ impl Sys<'_> {
     }
 }
 
-impl OdeSystem<10> for Sys<'_> {
-    fn rhs(&self, _t: f64, y: &[f64; 10]) -> [f64; 10] {
+impl OdeSystem<12> for Sys<'_> {
+    fn rhs(&self, _t: f64, y: &[f64; 12]) -> [f64; 12] {
         self.count.set(self.count.get() + 1);
         let e = self.eval(y);
         let crush = |i: usize| {
             if self.lc[i].mode == Mode::Crushing {
                 e.l[i].f * e.l[i].va
+            } else {
+                0.0
+            }
+        };
+        let rate = |i: usize| {
+            if self.lc[i].mode == Mode::Crushing && e.l[i].d > 0.0 {
+                e.l[i].va
             } else {
                 0.0
             }
@@ -295,9 +320,11 @@ impl OdeSystem<10> for Sys<'_> {
             crush(1),
             e.damp_power,
             -e.t * e.slip_v,
+            rate(0),
+            rate(1),
         ]
     }
-    fn events(&self, _t: f64, y: &[f64; 10], g: &mut [f64]) {
+    fn events(&self, _t: f64, y: &[f64; 12], g: &mut [f64]) {
         let e = self.eval(y);
         for (k, ev) in self.table.iter().enumerate() {
             g[k] = match *ev {
@@ -306,11 +333,13 @@ impl OdeSystem<10> for Sys<'_> {
                     let le = &e.l[i];
                     if le.d > 0.0 {
                         let v = &self.views[i];
-                        le.f - v.z(le.th, le.d, le.va) * v.force(le.th, le.d)
+                        let c = y[10 + i];
+                        le.f - v.z(le.th, c, le.va) * v.force(le.th, c)
                     } else {
                         -1.0
                     }
                 }
+                Ev::Lift(i) => e.l[i].d,
                 Ev::Virgin(i) => {
                     let le = &e.l[i];
                     match self.lc[i].face {
@@ -323,7 +352,14 @@ impl OdeSystem<10> for Sys<'_> {
                     }
                 }
                 Ev::FaceOff(i) | Ev::FaceOn(i) => e.l[i].face.e_max,
-                Ev::Bottom(i) => e.l[i].d - self.views[i].available(e.l[i].th),
+                Ev::Bottom(i) => {
+                    let c = if self.lc[i].mode == Mode::Crushing {
+                        y[10 + i]
+                    } else {
+                        f64::NEG_INFINITY
+                    };
+                    e.l[i].d.max(c) - self.views[i].available(e.l[i].th)
+                }
                 Ev::PulseEnd(i) => e.l[i].f - self.pkg.mass * G0,
                 Ev::Unstick => match self.friction {
                     Friction::Coulomb(mu) => mu * e.normal - e.t_req.abs(),
@@ -338,12 +374,14 @@ impl OdeSystem<10> for Sys<'_> {
     }
     fn direction(&self, i: usize) -> Direction {
         match self.table[i] {
-            Ev::Turn(_) | Ev::FaceOff(_) | Ev::PulseEnd(_) | Ev::Unstick => Direction::Falling,
+            Ev::Turn(_) | Ev::FaceOff(_) | Ev::PulseEnd(_) | Ev::Unstick | Ev::Lift(_) => {
+                Direction::Falling
+            }
             Ev::Reload(_) | Ev::Virgin(_) | Ev::FaceOn(_) | Ev::Bottom(_) => Direction::Rising,
             Ev::SlipZero(d) => d,
         }
     }
-    fn scales(&self) -> [f64; 10] {
+    fn scales(&self) -> [f64; 12] {
         self.scale
     }
 }
@@ -368,7 +406,7 @@ struct Run<'a> {
     damping_ratio: f64,
     /// the deck's unloading stiffness of each limiter (N/m)
     k_deck: [f64; 2],
-    scale: [f64; 10],
+    scale: [f64; 12],
     /// impacts in order of start, and which are open
     impacts: Vec<Open>,
     open: [Option<usize>; 2],
@@ -408,7 +446,7 @@ impl<'a> Run<'a> {
         for i in 0..2 {
             let lc = &self.lc[i];
             match lc.mode {
-                Mode::Crushing => t.push(Ev::Turn(i)),
+                Mode::Crushing => t.extend([Ev::Turn(i), Ev::Lift(i)]),
                 Mode::Elastic => {
                     t.push(Ev::Virgin(i));
                     if lc.face.is_some() {
@@ -456,7 +494,7 @@ impl<'a> Run<'a> {
     }
 
     /// Open an impact on limiter i at time t.
-    fn open_impact(&mut self, i: usize, t: f64, y: &[f64; 10], e: &Eval) {
+    fn open_impact(&mut self, i: usize, t: f64, y: &[f64; 12], e: &Eval) {
         let kind = if self.impacts.is_empty() || (t == 0.0 && !self.struck[i]) {
             ImpactKind::Primary
         } else if !self.struck[i] {
@@ -516,7 +554,7 @@ impl<'a> Run<'a> {
     }
 
     /// Peaks of the readings over a segment, for the impacts open during it.
-    fn peaks(&mut self, sys: &Sys<'_>, steps: &[Step<10>]) {
+    fn peaks(&mut self, sys: &Sys<'_>, steps: &[Step<12>]) {
         if self.open.iter().all(|o| o.is_none()) || steps.is_empty() {
             return;
         }
@@ -571,7 +609,7 @@ impl<'a> Run<'a> {
 
     /// The friction state when a limiter starts to carry load at a state with slip velocity
     /// `vs`; for stick, the impulse that stops the slip (returns the new state).
-    fn landing_friction(&mut self, y: &mut [f64; 10], e: &Eval) {
+    fn landing_friction(&mut self, y: &mut [f64; 12], e: &Eval) {
         match self.friction {
             Friction::None => self.fric = Fric::Free,
             Friction::Stick => {
@@ -599,15 +637,27 @@ impl<'a> Run<'a> {
         &mut self,
         ev: Ev,
         t: f64,
-        y: &mut [f64; 10],
+        y: &mut [f64; 12],
         e: &Eval,
     ) -> Result<Option<Outcome>, DynamicsError> {
+        // events of one batch share the state: one that an earlier event of the batch made
+        // stale (a reload and a virgin touch of the same limiter) is skipped
+        let crushing = |i: usize| self.lc[i].mode == Mode::Crushing;
+        let stale = match ev {
+            Ev::Turn(i) | Ev::Lift(i) => !crushing(i),
+            Ev::Reload(i) | Ev::Virgin(i) | Ev::FaceOn(i) | Ev::FaceOff(i) => crushing(i),
+            _ => false,
+        };
+        if stale {
+            return Ok(None);
+        }
         match ev {
 
         Ev::Turn(i) => {
             let le = e.l[i];
-            let k = self.unloading_k(i, le.th, le.d);
-            let f = self.views[i].z(le.th, le.d, 0.0) * le.f_static;
+            let c = y[10 + i];
+            let k = self.unloading_k(i, le.th, c);
+            let f = self.views[i].z(le.th, c, 0.0) * le.f_static;
             let arm = le.h * sigma(i);
             let face = Face::at_turn(&self.views[i], le.th, le.d, f, arm, k);
             self.left_at_turns += f * f / (2.0 * k);
@@ -623,7 +673,17 @@ impl<'a> Run<'a> {
             }
             self.log(t, "turn", Some(i));
         }
+        Ev::Lift(i) => {
+            self.lc[i].mode = Mode::Elastic;
+            self.lc[i].face = None;
+            self.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
+            self.log(t, "lift-off", Some(i));
+        }
         Ev::Reload(i) | Ev::Virgin(i) => {
+            if matches!(ev, Ev::Virgin(_)) {
+                // virgin material: the crush starts anew where it touches
+                y[10 + i] = 0.0;
+            }
             self.start_crushing(i, e);
             let name = if matches!(ev, Ev::Reload(_)) {
                 "reload"
@@ -633,7 +693,7 @@ impl<'a> Run<'a> {
             if self.open[i].is_none() {
                 self.open_impact(i, t, y, e);
             }
-            if e.normal <= 0.0 || self.fric == Fric::Free {
+            if self.fric == Fric::Free || !e.touching_other(i) {
                 self.landing_friction(y, e);
             }
             self.log(t, name, Some(i));
@@ -642,14 +702,14 @@ impl<'a> Run<'a> {
             if self.open[i].is_none() {
                 self.open_impact(i, t, y, e);
             }
-            if e.l[1 - i].f <= 0.0 {
+            if self.fric == Fric::Free || !e.touching_other(i) {
                 self.landing_friction(y, e);
             }
             self.log(t, "contact", Some(i));
         }
         Ev::FaceOff(i) => {
             self.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
-            if e.l[1 - i].f <= 0.0 {
+            if !e.touching_other(i) {
                 self.fric = Fric::Free;
             }
             self.log(t, "separation", Some(i));
@@ -693,7 +753,14 @@ impl<'a> Run<'a> {
     }
 }
 
-fn kinetic(pkg: &RigidPackage, y: &[f64; 10]) -> f64 {
+impl Eval {
+    /// The other limiter than `i` touches the target.
+    fn touching_other(&self, i: usize) -> bool {
+        self.touch[1 - i]
+    }
+}
+
+fn kinetic(pkg: &RigidPackage, y: &[f64; 12]) -> f64 {
     0.5 * pkg.mass * (y[3] * y[3] + y[4] * y[4]) + 0.5 * pkg.inertia_cg * y[5] * y[5]
 }
 
@@ -764,7 +831,7 @@ pub fn planar_drop(
     let a0 = views[0].available(th0);
     let a1 = views[1].available(-th0);
     let lscale = y0c.abs().max(a0.abs()).max(a1.abs()).max(1e-3);
-    let scale = [lscale, lscale, 1.0, v0, v0, v0 / lscale, e0, e0, e0, e0];
+    let scale = [lscale, lscale, 1.0, v0, v0, v0 / lscale, e0, e0, e0, e0, lscale, lscale];
     // the farthest any limiter point can be below the CG: beyond it no contact is possible
     let reach = (0..=72)
         .map(|k| -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 36.0)
@@ -797,7 +864,7 @@ pub fn planar_drop(
         left_at_turns: 0.0,
         impulse_loss: 0.0,
     };
-    let mut y = [0.0, y0c, th0, 0.0, -v0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut y = [0.0, y0c, th0, 0.0, -v0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let mut t = 0.0;
     let starters: Vec<usize> = if both { vec![0, 1] } else { vec![primary] };
     {
@@ -988,7 +1055,7 @@ pub fn planar_drop(
     })
 }
 
-fn row(sys: &Sys<'_>, t: f64, y: &[f64; 10], y0c: f64) -> HistoryRow {
+fn row(sys: &Sys<'_>, t: f64, y: &[f64; 12], y0c: f64) -> HistoryRow {
     let e = sys.eval(y);
     HistoryRow {
         t,
