@@ -20,6 +20,13 @@ pub const HISTAR100_TOML: &str = include_str!("../../../examples/histar100.toml"
 /// Name under which the built-in example is reported.
 pub const HISTAR100_NAME: &str = "built-in example examples/histar100.toml";
 
+/// "a string", "an integer", ...: the type of a TOML value, with its article.
+fn a_type(v: &toml::Value) -> String {
+    let t = v.type_str();
+    let article = if t.starts_with(['a', 'i']) { "an" } else { "a" };
+    format!("{article} {t}")
+}
+
 /// An error in a deck, with its location.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}{at}: {field}{value_part}: {message}", at = if *line > 0 { format!(":{line}:{column}") } else { String::new() }, value_part = value.as_ref().map(|v| format!(" = {v}")).unwrap_or_default())]
@@ -42,6 +49,11 @@ pub struct DeckError {
 
 type S = Spanned<String>;
 type F = Spanned<f64>;
+/// A list written in the deck, each element as written (checked for its count and types by the
+/// reader, so that a point or a row with a third element is an error, not silently cut short).
+type Row = Spanned<Vec<Spanned<toml::Value>>>;
+/// A profile: a list of `[s, r]` points.
+type Profile = Spanned<Vec<Row>>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -89,7 +101,7 @@ struct RawAcceptance {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSolid {
-    profile: Spanned<Vec<[S; 2]>>,
+    profile: Profile,
 }
 
 #[derive(Debug, Deserialize)]
@@ -102,7 +114,7 @@ struct RawMaterial {
     transverse_ratio: F,
     dynamic: Spanned<RawDynamic>,
     #[serde(default)]
-    temperature: Vec<Spanned<(S, F)>>,
+    temperature: Vec<Row>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -111,7 +123,7 @@ struct RawDynamic {
     a: Option<F>,
     b: Option<S>,
     constant: Option<F>,
-    table: Option<Vec<Spanned<(S, F)>>>,
+    table: Option<Vec<Row>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -128,8 +140,8 @@ struct RawLimiter {
     mass: Option<S>,
     centroid: Option<S>,
     unloading_stiffness: Option<S>,
-    envelope: Option<Spanned<Vec<[S; 2]>>>,
-    backbone: Option<Vec<Spanned<Vec<[S; 2]>>>>,
+    envelope: Option<Profile>,
+    backbone: Option<Vec<Profile>>,
     zones: Option<Vec<Spanned<RawZone>>>,
     fd_curve: Option<S>,
     fd_material: Option<S>,
@@ -199,6 +211,62 @@ impl Ctx<'_> {
             field: field.to_string(),
             value,
             message: message.into(),
+        }
+    }
+    /// The source text of `span` on one line, for the `= VALUE` part of an error.
+    fn text(&self, span: std::ops::Range<usize>) -> Option<String> {
+        self.src
+            .get(span)
+            .map(|t| t.split_whitespace().collect::<Vec<_>>().join(" "))
+            .filter(|t| !t.is_empty())
+    }
+    /// The two elements of a row or point that must have exactly two; `shape` says what it holds.
+    fn two<'r>(
+        &self,
+        row: &'r Row,
+        field: &str,
+        shape: &str,
+    ) -> Result<(&'r Spanned<toml::Value>, &'r Spanned<toml::Value>), DeckError> {
+        match row.get_ref().as_slice() {
+            [a, b] => Ok((a, b)),
+            els => Err(self.err(
+                row.span().start,
+                field,
+                self.text(row.span()),
+                format!("expected {shape}: exactly 2 elements, found {}", els.len()),
+            )),
+        }
+    }
+    /// An element that must be a string holding a quantity `q` with its unit.
+    fn string(&self, v: &Spanned<toml::Value>, q: Quantity, field: &str) -> Result<S, DeckError> {
+        match v.get_ref() {
+            toml::Value::String(t) => Ok(Spanned::new(v.span(), t.clone())),
+            other => Err(self.err(
+                v.span().start,
+                field,
+                self.text(v.span()),
+                format!(
+                    "expected a string with its unit, {}; found {} (a dimensioned value is a string with its unit, e.g. \"9 m\")",
+                    q.expected(),
+                    a_type(other)
+                ),
+            )),
+        }
+    }
+    /// An element that must be a plain number (float or integer).
+    fn number(&self, v: &Spanned<toml::Value>, field: &str, what: &str) -> Result<F, DeckError> {
+        match v.get_ref() {
+            toml::Value::Float(x) => Ok(Spanned::new(v.span(), *x)),
+            toml::Value::Integer(i) => Ok(Spanned::new(v.span(), *i as f64)),
+            other => Err(self.err(
+                v.span().start,
+                field,
+                self.text(v.span()),
+                format!(
+                    "expected {what}, a plain number without quotes or unit, e.g. 1.0; found {}",
+                    a_type(other)
+                ),
+            )),
         }
     }
     /// A quantity in SI.
@@ -472,12 +540,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         "acceptance.peak_g",
     )? / G0;
 
-    let overpack = solid(
-        ctx,
-        &raw.overpack.get_ref().profile,
-        "overpack.profile",
-        1.0,
-    )?;
+    let overpack = solid(ctx, &raw.overpack.get_ref().profile, "overpack.profile")?;
 
     let overpack_at = raw.overpack.get_ref().profile.span().start;
     let (x0, x1) = overpack.s_range();
@@ -650,32 +713,36 @@ fn inertia_from_parts(
     Ok(total)
 }
 
-fn solid(
-    ctx: &Ctx,
-    pts: &Spanned<Vec<[S; 2]>>,
-    field: &str,
-    sign: f64,
-) -> Result<SolidOfRevolution, DeckError> {
+fn solid(ctx: &Ctx, pts: &Profile, field: &str) -> Result<SolidOfRevolution, DeckError> {
+    const EG: &str = "A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]";
+    let mut raw: Vec<[S; 2]> = Vec::new();
     let mut v = Vec::new();
-    for (i, [s, r]) in pts.get_ref().iter().enumerate() {
-        let s_val = ctx.q(s, Quantity::Length, &format!("{field}[{i}][0]"))?;
-        let r_val = ctx.q(r, Quantity::Length, &format!("{field}[{i}][1]"))?;
+    for (i, pt) in pts.get_ref().iter().enumerate() {
+        let at = format!("{field}[{i}]");
+        let (a, b) = ctx.two(
+            pt,
+            &at,
+            "a point [s, r] of two lengths, e.g. [\"81.5 in\", \"64 in\"]",
+        )?;
+        let (s, r) = (
+            ctx.string(a, Quantity::Length, &format!("{at}[0]"))?,
+            ctx.string(b, Quantity::Length, &format!("{at}[1]"))?,
+        );
+        let s_val = ctx.q(&s, Quantity::Length, &format!("{at}[0]"))?;
+        let r_val = ctx.q(&r, Quantity::Length, &format!("{at}[1]"))?;
         if r_val < 0.0 {
             return Err(ctx.err(
                 r.span().start,
-                &format!("{field}[{i}][1]"),
+                &format!("{at}[1]"),
                 Some(format!("\"{}\"", r.get_ref())),
                 "a radius must not be negative; expected a length >= 0",
             ));
         }
-        v.push((sign * s_val, r_val));
+        v.push((s_val, r_val));
+        raw.push([s, r]);
     }
-    if sign < 0.0 {
-        v.reverse();
-    }
-    SolidOfRevolution::new(v).map_err(|e| {
-        // point at the offending point where there is one (indices are in profile order; a
-        // reversed profile never reaches here with an index, it is only used for the overpack)
+    let solid = SolidOfRevolution::new(v).map_err(|e| {
+        // point at the offending point where there is one
         let at = match &e {
             ProfileError::Decreasing { index, .. } | ProfileError::NegativeRadius { index, .. } => {
                 Some(*index)
@@ -683,23 +750,48 @@ fn solid(
             ProfileError::NotFinite(index) => Some(*index),
             _ => None,
         }
-        .filter(|_| sign > 0.0)
-        .and_then(|i| pts.get_ref().get(i).map(|p| (i, &p[0])));
+        .and_then(|i| raw.get(i).map(|p| (i, &p[0])));
         match at {
             Some((i, s)) => ctx.err(
                 s.span().start,
                 &format!("{field}[{i}][0]"),
                 Some(format!("\"{}\"", s.get_ref())),
-                format!("{e}. A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"),
+                format!("{e}. {EG}"),
             ),
-            None => ctx.err(
-                pts.span().start,
-                field,
-                None,
-                format!("{e}. A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"),
-            ),
+            None => ctx.err(pts.span().start, field, None, format!("{e}. {EG}")),
         }
-    })
+    })?;
+    // A flat face (points at one s, and the end faces that join the first and last points to the
+    // axis) runs one way; one that turns back (r 0 -> 2 -> 1 at one s) retraces itself: the
+    // meridian folds back and the solid it describes is not what was meant.
+    let prof = &solid.profile;
+    let n = prof.len();
+    let (s_first, s_last) = solid.s_range();
+    let ext: Vec<(f64, f64)> = std::iter::once((s_first, 0.0))
+        .chain(prof.iter().copied())
+        .chain(std::iter::once((s_last, 0.0)))
+        .collect();
+    for j in 2..ext.len() {
+        let ((sa, ra), (sb, rb), (sc, rc)) = (ext[j - 2], ext[j - 1], ext[j]);
+        if sa == sb && sb == sc && (rb - ra) * (rc - rb) < 0.0 {
+            let i = (j - 1).min(n - 1);
+            let r = &raw[i][1];
+            let faces = if j == 2 || j == ext.len() - 1 {
+                " (the end face joins the first and last points to the axis)"
+            } else {
+                ""
+            };
+            return Err(ctx.err(
+                r.span().start,
+                &format!("{field}[{i}][1]"),
+                Some(format!("\"{}\"", r.get_ref())),
+                format!(
+                    "the profile folds back on itself at s = {sb:.4} m: at that one s the radius runs {ra:.4} m -> {rb:.4} m -> {rc:.4} m{faces}, so the face runs back over itself; a flat face goes one way (outward or inward): remove the point, or describe the part as two profiles. {EG}"
+                ),
+            ));
+        }
+    }
+    Ok(solid)
 }
 
 fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material, DeckError> {
@@ -781,9 +873,11 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
             let mut vs = Vec::new();
             let mut zs = Vec::new();
             for (i, row) in t.iter().enumerate() {
-                let (v, z) = row.get_ref();
-                let vv = ctx.q(v, Quantity::Velocity, &at(&format!("dynamic.table[{i}][0]")))?;
-                let zz = ctx.num(z, 0.0, 100.0, false, &at(&format!("dynamic.table[{i}][1]")), "a dynamic multiplier z")?;
+                let fi = |k: usize| at(&format!("dynamic.table[{i}][{k}]"));
+                let (v, z) = ctx.two(row, &at(&format!("dynamic.table[{i}]")), "a row [velocity, z], e.g. [\"15 m/s\", 1.2]")?;
+                let (v, z) = (ctx.string(v, Quantity::Velocity, &fi(0))?, ctx.number(z, &fi(1), "a dynamic multiplier z")?);
+                let vv = ctx.q(&v, Quantity::Velocity, &fi(0))?;
+                let zz = ctx.num(&z, 0.0, 100.0, false, &fi(1), "a dynamic multiplier z")?;
                 if vs.last().is_some_and(|&p: &f64| vv <= p) || (i == 0 && vv < 0.0) {
                     return Err(ctx.err(row.span().start, &at("dynamic.table"), Some(format!("\"{}\"", v.get_ref())), "velocities must start at >= 0 and increase strictly"));
                 }
@@ -806,14 +900,17 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
     };
     let mut temperature_factor = Vec::new();
     for (i, row) in r.temperature.iter().enumerate() {
-        let (t, f) = row.get_ref();
-        let tk = ctx.q(
-            t,
-            Quantity::Temperature,
-            &at(&format!("temperature[{i}][0]")),
+        let fi = |k: usize| at(&format!("temperature[{i}][{k}]"));
+        let (t, f) = ctx.two(
+            row,
+            &at(&format!("temperature[{i}]")),
+            "a row [temperature, factor], e.g. [\"-29 C\", 1.0]",
         )?;
+        let t = ctx.string(t, Quantity::Temperature, &fi(0))?;
+        let f = ctx.number(f, &fi(1), "a crush-strength factor")?;
+        let tk = ctx.q(&t, Quantity::Temperature, &fi(0))?;
         let ff = ctx.num(
-            f,
+            &f,
             0.0,
             100.0,
             false,
@@ -1000,7 +1097,7 @@ fn limiter(
         &f("unloading_stiffness"),
     )?;
     let env_raw = r.envelope.as_ref().ok_or_else(|| ctx.err(at_offset, &f("envelope"), None, "missing; expected the envelope profile, e.g. envelope = [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"))?;
-    let envelope = solid(ctx, env_raw, &f("envelope"), 1.0)?;
+    let envelope = solid(ctx, env_raw, &f("envelope"))?;
     let (s0, s1) = envelope.s_range();
     let centroid_s = match &r.centroid {
         Some(c) => {
@@ -1041,7 +1138,7 @@ fn limiter(
     let backbone = r.backbone.clone().unwrap_or_default();
     for (i, b) in backbone.iter().enumerate() {
         let name = f(&format!("backbone[{i}]"));
-        let sb = solid(ctx, b, &name, 1.0)?;
+        let sb = solid(ctx, b, &name)?;
         if let Some(p) = sb.clipped_below(s0) {
             parts.push(p);
             sources.push((name, b.span().start));

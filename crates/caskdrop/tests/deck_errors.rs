@@ -719,3 +719,147 @@ fn inertia_parts_overflowing() {
     assert_eq!(e.field, "package.inertia_parts[0].radius");
     has(&e, &["overflows"]);
 }
+
+// ---------------------------------------------------------------- points and rows of two
+
+#[test]
+fn envelope_point_with_three_elements() {
+    let (e, line) = fails(
+        "[\"140.510 in\", \"50 in\"]]",
+        "[\"140.510 in\", \"50 in\", \"7 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.envelope[2]");
+    assert_eq!(
+        e.value.as_deref(),
+        Some("[\"140.510 in\", \"50 in\", \"7 in\"]")
+    );
+    has(
+        &e,
+        &[
+            "a point [s, r] of two lengths",
+            "exactly 2 elements, found 3",
+        ],
+    );
+}
+
+#[test]
+fn backbone_point_with_one_element_on_a_continuation_line() {
+    let (e, line) = fails(
+        "[[\"101.5625 in\", \"44.0 in\"], [\"115.870 in\", \"44.0 in\"]]",
+        "[[\"101.5625 in\", \"44.0 in\"], [\"115.870 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.backbone[1][1]");
+    has(&e, &["exactly 2 elements, found 1"]);
+}
+
+#[test]
+fn profile_point_with_a_bare_number() {
+    let (e, line) = fails(
+        "profile = [[\"-101.5625 in\", \"48 in\"]",
+        "profile = [[\"-101.5625 in\", 48]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "overpack.profile[0][1]");
+    assert_eq!(e.value.as_deref(), Some("48"));
+    has(
+        &e,
+        &[
+            "expected a string with its unit",
+            "a length",
+            "found an integer",
+        ],
+    );
+}
+
+#[test]
+fn temperature_row_with_three_elements() {
+    let (e, line) = fails(
+        "temperature = [[\"-29 C\", 1.0], [\"38 C\", 1.0]]",
+        "temperature = [[\"-29 C\", 1.0, 7], [\"38 C\", 1.0]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.temperature[0]");
+    assert_eq!(e.value.as_deref(), Some("[\"-29 C\", 1.0, 7]"));
+    has(&e, &["[temperature, factor]", "found 3"]);
+}
+
+#[test]
+fn dynamic_table_row_with_one_element() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { table = [[\"0 m/s\", 1.0], [\"15 m/s\"]] }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic.table[1]");
+    has(&e, &["[velocity, z]", "found 1"]);
+}
+
+#[test]
+fn dynamic_table_factor_given_as_a_string() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { table = [[\"0 m/s\", \"1.0\"]] }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic.table[0][1]");
+    assert_eq!(e.value.as_deref(), Some("\"1.0\""));
+    has(
+        &e,
+        &["plain number without quotes or unit", "found a string"],
+    );
+}
+
+// ---------------------------------------------------------------- profiles that fold back
+
+#[test]
+fn envelope_face_that_folds_back() {
+    let (e, line) = fails(
+        "[\"134.711 in\", \"64 in\"], [\"140.510 in\", \"50 in\"]]",
+        "[\"134.711 in\", \"64 in\"], [\"134.711 in\", \"70 in\"], [\"134.711 in\", \"60 in\"], [\"140.510 in\", \"50 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.envelope[3][1]");
+    assert_eq!(e.value.as_deref(), Some("\"60 in\""));
+    has(
+        &e,
+        &[
+            "folds back on itself",
+            "s = 3.4217 m",
+            "1.6256 m -> 1.7780 m -> 1.5240 m",
+        ],
+    );
+}
+
+#[test]
+fn overpack_first_face_that_folds_back_over_the_end_face() {
+    let (e, line) = fails(
+        "profile = [[\"-101.5625 in\", \"48 in\"], [\"101.5625 in\", \"48 in\"]]",
+        "profile = [[\"-101.5625 in\", \"48 in\"], [\"-101.5625 in\", \"30 in\"], [\"101.5625 in\", \"48 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "overpack.profile[1][1]");
+    has(&e, &["folds back on itself", "end face"]);
+}
+
+#[test]
+fn backbone_whose_axial_coordinate_goes_back() {
+    let (e, line) = fails(
+        "[[\"101.5625 in\", \"27.148 in\"], [\"122.851 in\", \"27.148 in\"]]",
+        "[[\"101.5625 in\", \"27.148 in\"], [\"122.851 in\", \"27.148 in\"], [\"110 in\", \"20 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.backbone[0][2][0]");
+    assert_eq!(e.value.as_deref(), Some("\"110 in\""));
+    has(&e, &["must not decrease"]);
+}
+
+#[test]
+fn a_face_split_in_two_points_is_not_a_fold() {
+    let (src, _) = edited(
+        "[\"134.711 in\", \"64 in\"], [\"140.510 in\", \"50 in\"]]",
+        "[\"134.711 in\", \"64 in\"], [\"140.510 in\", \"50 in\"], [\"140.510 in\", \"20 in\"], [\"140.510 in\", \"0 in\"]]",
+    );
+    parse_deck(&src, FILE, None).unwrap();
+}
