@@ -129,8 +129,10 @@ struct RawDynamic {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLimiters {
-    top: Spanned<RawLimiter>,
-    bottom: Spanned<RawLimiter>,
+    // optional here so that a missing one is reported as `limiters.bottom` (the TOML reader
+    // would locate it in the sibling table and name it `limiters.top.bottom`)
+    top: Option<Spanned<RawLimiter>>,
+    bottom: Option<Spanned<RawLimiter>>,
 }
 
 #[derive(Debug, Deserialize, Clone)]
@@ -362,7 +364,11 @@ fn missing_hint(name: &str) -> String {
         (None, "material") => "; expected the name of one of the [materials.NAME] tables".into(),
         (None, "name") => "; expected a name, e.g. name = \"E\"".into(),
         (None, "cells") => "; expected \"axial\", \"radial\" or \"cross-core\"".into(),
-        (None, "top" | "bottom") => "; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")".into(),
+        (None, "package") => "; expected a [package] table with name, mass, cg, inertia and drop_height".into(),
+        (None, "acceptance") => "; expected an [acceptance] table, e.g. peak_g = \"60 g\"".into(),
+        (None, "overpack") => "; expected an [overpack] table with the overpack's profile".into(),
+        (None, "materials") => "; expected a [materials.NAME] table for each crush material".into(),
+        (None, "limiters") => "; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")".into(),
         _ => String::new(),
     }
 }
@@ -563,8 +569,26 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     }
 
     let lims = &raw.limiters;
-    let top_raw = lims.top.get_ref();
-    let top_at = lims.top.span().start;
+    let (top_sp, bottom_sp) = match (&lims.top, &lims.bottom) {
+        (Some(t), Some(b)) => (t, b),
+        (t, b) => {
+            let (missing, other) = if t.is_none() {
+                ("top", b.as_ref())
+            } else {
+                ("bottom", t.as_ref())
+            };
+            return Err(ctx.err(
+                other.map_or(0, |o| o.span().start),
+                &format!("limiters.{missing}"),
+                None,
+                format!(
+                    "missing table [limiters.{missing}]; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")"
+                ),
+            ));
+        }
+    };
+    let top_raw = top_sp.get_ref();
+    let top_at = top_sp.span().start;
     let top = limiter(
         ctx,
         top_raw,
@@ -584,7 +608,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             "only the bottom limiter may be same_as = \"top\"; describe the top limiter in full",
         ));
     }
-    let bottom_raw = lims.bottom.get_ref();
+    let bottom_raw = bottom_sp.get_ref();
     if let Some(same) = &bottom_raw.same_as {
         let b = bottom_raw;
         let others = [
@@ -634,7 +658,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         None => limiter(
             ctx,
             bottom_raw,
-            lims.bottom.span().start,
+            bottom_sp.span().start,
             End::Bottom,
             &names,
             &mut materials,

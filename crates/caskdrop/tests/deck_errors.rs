@@ -863,3 +863,44 @@ fn a_face_split_in_two_points_is_not_a_fold() {
     );
     parse_deck(&src, FILE, None).unwrap();
 }
+
+// ---------------------------------------------------------------- missing tables
+
+#[test]
+fn missing_bottom_limiter_is_named_limiters_bottom() {
+    let (e, _) = fails(
+        "[limiters.bottom]\nsame_as = \"top\"                    # both ends identical (symmetric package)",
+        "",
+    );
+    // no line holds the missing table: reported at its sibling [limiters.top]
+    assert_eq!(e.line, line_of("[limiters.top]"));
+    assert_eq!(e.field, "limiters.bottom");
+    assert_eq!(e.value, None);
+    has(
+        &e,
+        &["missing table [limiters.bottom]", "same_as = \"top\""],
+    );
+}
+
+#[test]
+fn missing_top_limiter_is_named_limiters_top() {
+    let top = line_of("[limiters.top]");
+    let bottom = line_of("[limiters.bottom]");
+    let lines: Vec<&str> = HISTAR100_TOML.lines().collect();
+    // drop the whole [limiters.top] table and its zones
+    let src = [&lines[..top - 1], &lines[bottom - 1..]]
+        .concat()
+        .join("\n");
+    let e = parse_deck(&src, FILE, None).unwrap_err();
+    assert_eq!(e.line, top);
+    assert_eq!(e.field, "limiters.top");
+    has(&e, &["missing table [limiters.top]"]);
+}
+
+#[test]
+fn missing_acceptance_table() {
+    let (e, _) = fails("[acceptance]\npeak_g = \"60 g\"", "");
+    assert_eq!(e.line, 1);
+    assert_eq!(e.field, "acceptance");
+    has(&e, &["missing field `acceptance`", "peak_g = \"60 g\""]);
+}
