@@ -179,6 +179,107 @@ struct RawRegion {
     r_max: Option<S>,
 }
 
+// ---------------------------------------------------------------- physically sensible ranges
+
+/// A range (SI) that a deck value must lie in, beyond its sign: values outside it are typing
+/// errors (a unit or an exponent gone wrong) or make derived quantities overflow. Each is stated
+/// and justified in docs/deck.md, "Ranges".
+struct Range {
+    /// lower bound (SI)
+    lo: f64,
+    /// whether the lower bound itself is allowed
+    lo_closed: bool,
+    /// upper bound (SI), included
+    hi: f64,
+    /// the range as shown, e.g. "from 0.1 kg to 2000 t"
+    text: &'static str,
+    /// why
+    why: &'static str,
+}
+
+/// The package mass M.
+const PACKAGE_MASS: Range = Range {
+    lo: 0.1,
+    lo_closed: true,
+    hi: 2.0e6,
+    text: "from 0.1 kg to 2000 t",
+    why: "a package, or a scale model of one, weighs more than 0.1 kg; the heaviest packages shipped, whole reactor pressure vessels, weigh about 1000 t",
+};
+/// The mass of one of `package.inertia_parts`.
+const PART_MASS: Range = Range {
+    lo: 0.0,
+    lo_closed: false,
+    hi: 2.0e6,
+    text: "above 0 and at most 2000 t",
+    why: "a part is not heavier than the heaviest package",
+};
+/// A position along the axis or a radius.
+const COORDINATE: Range = Range {
+    lo: -100.0,
+    lo_closed: true,
+    hi: 100.0,
+    text: "within 100 m of the datum (or of the axis)",
+    why: "no transport package comes near 100 m: the largest are some 15 m long and 6 m across",
+};
+/// The smallest length and largest radius of a profile.
+const MIN_SIZE: f64 = 1e-3;
+/// The drop height h.
+const DROP_HEIGHT: Range = Range {
+    lo: 1e-3,
+    lo_closed: true,
+    hi: 1000.0,
+    text: "from 1 mm to 1 km",
+    why: "the regulatory drops are 0.3 m to 9 m (10 CFR 71.71, 71.73); 1 km gives 140 m/s, above any impact test",
+};
+/// The acceptance limit on the peak deceleration.
+const PEAK_G: Range = Range {
+    lo: G0,
+    lo_closed: false,
+    hi: 1e4 * G0,
+    text: "above 1 g and at most 10000 g",
+    why: "a limit at or below 1 g can never be met (the target alone holds the package up with 1 g); limits are some 50 g to a few hundred g",
+};
+/// A zone's crush strength p_c.
+const CRUSH_STRENGTH: Range = Range {
+    lo: 1e3,
+    lo_closed: true,
+    hi: 1e9,
+    text: "from 1 kPa to 1 GPa",
+    why: "from below the softest crushable foams (some 10 kPa) to far above the strongest crush materials (dense honeycomb and wood, tens of MPa)",
+};
+/// An attachment capacity or a force of a user F-d curve.
+const FORCE: Range = Range {
+    lo: 0.0,
+    lo_closed: true,
+    hi: 1e12,
+    text: "at most 1e12 N (2.2e8 kip)",
+    why: "the force that stops 2000 t at 50000 g",
+};
+/// A temperature (K).
+const TEMPERATURE: Range = Range {
+    lo: 0.0,
+    lo_closed: false,
+    hi: 2000.0,
+    text: "above absolute zero (0 K = -273.15 C) and at most 2000 K",
+    why: "no limiter material is solid above 2000 K (steel melts near 1800 K)",
+};
+/// A crush velocity of a dynamic multiplier table.
+const VELOCITY: Range = Range {
+    lo: 0.0,
+    lo_closed: true,
+    hi: 1000.0,
+    text: "from 0 to 1000 m/s",
+    why: "far above any impact speed (a 1 km drop gives 140 m/s)",
+};
+/// The largest dynamic multiplier z; also the bound on z = a + b v at the impact speed.
+const Z_MAX: f64 = 100.0;
+
+impl Range {
+    fn contains(&self, x: f64) -> bool {
+        x.is_finite() && (x > self.lo || (self.lo_closed && x == self.lo)) && x <= self.hi
+    }
+}
+
 // ---------------------------------------------------------------- context for errors
 
 struct Ctx<'a> {
@@ -294,6 +395,41 @@ impl Ctx<'_> {
             ));
         }
         Ok(x)
+    }
+    /// `x`, the SI value of `v` (quantity `q`), when it lies in `range`.
+    fn within(
+        &self,
+        v: &S,
+        x: f64,
+        q: Quantity,
+        range: &Range,
+        field: &str,
+    ) -> Result<f64, DeckError> {
+        if range.contains(x) {
+            return Ok(x);
+        }
+        Err(self.err(
+            v.span().start,
+            field,
+            Some(format!("\"{}\"", v.get_ref())),
+            format!(
+                "{x:e} {} is out of range: expected {}, {} ({})",
+                q.si_unit(),
+                q.expected(),
+                range.text,
+                range.why
+            ),
+        ))
+    }
+    /// A quantity in SI within `range`.
+    fn q_in(&self, v: &S, q: Quantity, range: &Range, field: &str) -> Result<f64, DeckError> {
+        let x = self.q(v, q, field)?;
+        self.within(v, x, q, range, field)
+    }
+    /// A strictly positive quantity within `range`.
+    fn pos_in(&self, v: &S, q: Quantity, range: &Range, field: &str) -> Result<f64, DeckError> {
+        let x = self.pos(v, q, field)?;
+        self.within(v, x, q, range, field)
     }
     /// A plain number within (lo, hi) (open) or [lo, hi] when `closed`.
     fn num(
@@ -517,9 +653,15 @@ pub fn builtin_example() -> Result<Package, DeckError> {
 
 fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     let rp = raw.package.get_ref();
-    let mass = ctx.pos(&rp.mass, Quantity::Mass, "package.mass")?;
-    let cg = ctx.q(&rp.cg, Quantity::Length, "package.cg")?;
-    let drop_height = ctx.pos(&rp.drop_height, Quantity::Length, "package.drop_height")?;
+    let mass = ctx.pos_in(&rp.mass, Quantity::Mass, &PACKAGE_MASS, "package.mass")?;
+    let cg = ctx.q_in(&rp.cg, Quantity::Length, &COORDINATE, "package.cg")?;
+    let drop_height = ctx.pos_in(
+        &rp.drop_height,
+        Quantity::Length,
+        &DROP_HEIGHT,
+        "package.drop_height",
+    )?;
+    let v0 = (2.0 * G0 * drop_height).sqrt();
     let inertia = match (&rp.inertia, rp.inertia_parts.is_empty()) {
         (Some(i), true) => ctx.pos(i, Quantity::Inertia, "package.inertia")?,
         (None, false) => inertia_from_parts(ctx, &rp.inertia_parts, cg)?,
@@ -540,9 +682,10 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             ))
         }
     };
-    let peak_g = ctx.pos(
+    let peak_g = ctx.pos_in(
         &raw.acceptance.get_ref().peak_g,
         Quantity::Acceleration,
+        &PEAK_G,
         "acceptance.peak_g",
     )? / G0;
 
@@ -564,10 +707,11 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     let mut names: Vec<String> = Vec::new();
     let mut materials = Vec::new();
     for (name, m) in &raw.materials {
-        materials.push(material(ctx, name, m)?);
+        materials.push(material(ctx, name, m, v0)?);
         names.push(name.clone());
     }
 
+    let loads = Loads { mass, peak_g };
     let lims = &raw.limiters;
     let (top_sp, bottom_sp) = match (&lims.top, &lims.bottom) {
         (Some(t), Some(b)) => (t, b),
@@ -594,6 +738,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         top_raw,
         top_at,
         End::Top,
+        &loads,
         &names,
         &mut materials,
         &overpack,
@@ -648,6 +793,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
                 top_raw,
                 top_at,
                 End::Bottom,
+                &loads,
                 &names,
                 &mut materials,
                 &overpack,
@@ -660,6 +806,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             bottom_raw,
             bottom_sp.span().start,
             End::Bottom,
+            &loads,
             &names,
             &mut materials,
             &overpack,
@@ -681,6 +828,73 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             format!(
                 "the two limiters weigh {limiter_mass:.0} kg together (top {:.0} kg + bottom {:.0} kg), not less than the package mass {mass:.0} kg; package.mass is the total, limiters included",
                 top.mass, bottom.mass
+            ),
+        ));
+    }
+    // the radius of gyration k = sqrt(I / M): no mass distribution inside the package has k above
+    // the largest distance from the CG to a point of it (each mass m at distance d adds at most
+    // m d^2 to I); below a thousandth of its length the inertia is a typing error (real
+    // packages: k / L about 0.2 to 0.3) and rotations blow up
+    let mut d_max: f64 = 0.0;
+    let (mut x_lo, mut x_hi) = overpack.s_range();
+    let points = overpack.profile.iter().copied().chain(
+        [(&top, 1.0), (&bottom, -1.0)]
+            .into_iter()
+            .flat_map(|(l, sign)| {
+                l.geometry
+                    .envelope
+                    .profile
+                    .iter()
+                    .map(move |&(s, r)| (sign * s, r))
+            }),
+    );
+    for (x, r) in points {
+        d_max = d_max.max((x - cg).hypot(r));
+        x_lo = x_lo.min(x);
+        x_hi = x_hi.max(x);
+    }
+    let k = (inertia / mass).sqrt();
+    let k_min = 1e-3 * (x_hi - x_lo);
+    if !(k.is_finite() && k <= d_max * (1.0 + 1e-9) && k >= k_min) {
+        let (at, field, value, from) = match (&rp.inertia, rp.inertia_parts.first()) {
+            (Some(i), _) => (
+                i.span().start,
+                "package.inertia",
+                Some(format!("\"{}\"", i.get_ref())),
+                String::new(),
+            ),
+            (None, Some(p)) => {
+                let parts: f64 = rp
+                    .inertia_parts
+                    .iter()
+                    .filter_map(|p| ctx.q(&p.get_ref().mass, Quantity::Mass, "").ok())
+                    .sum();
+                (
+                    p.span().start,
+                    "package.inertia_parts",
+                    None,
+                    format!(" (from the parts, whose masses add up to {parts:.4e} kg)"),
+                )
+            }
+            (None, None) => (
+                raw.package.span().start,
+                "package.inertia",
+                None,
+                String::new(),
+            ),
+        };
+        let why = if k < k_min {
+            format!("below a thousandth of the package's overall length {:.4} m: real packages have k of some 0.2 to 0.3 times their length", x_hi - x_lo)
+        } else {
+            format!("more than the largest distance from the CG to any point of the package, {d_max:.4} m, which no distribution of its mass {mass:.4e} kg can give")
+        };
+        return Err(ctx.err(
+            at,
+            field,
+            value,
+            format!(
+                "the inertia {inertia:.4e} kg m^2{from} gives a radius of gyration k = sqrt(I / M) = {k:.4e} m, {why}; expected {}, with k between {k_min:.4e} m and {d_max:.4} m",
+                Quantity::Inertia.expected()
             ),
         ));
     }
@@ -710,10 +924,10 @@ fn inertia_from_parts(
     for (i, p) in parts.iter().enumerate() {
         let f = |n: &str| format!("package.inertia_parts[{i}].{n}");
         let p = p.get_ref();
-        let m = ctx.pos(&p.mass, Quantity::Mass, &f("mass"))?;
-        let r = ctx.pos(&p.radius, Quantity::Length, &f("radius"))?;
-        let a = ctx.q(&p.x_min, Quantity::Length, &f("x_min"))?;
-        let b = ctx.q(&p.x_max, Quantity::Length, &f("x_max"))?;
+        let m = ctx.pos_in(&p.mass, Quantity::Mass, &PART_MASS, &f("mass"))?;
+        let r = ctx.pos_in(&p.radius, Quantity::Length, &COORDINATE, &f("radius"))?;
+        let a = ctx.q_in(&p.x_min, Quantity::Length, &COORDINATE, &f("x_min"))?;
+        let b = ctx.q_in(&p.x_max, Quantity::Length, &COORDINATE, &f("x_max"))?;
         if b <= a {
             return Err(ctx.err(
                 p.x_max.span().start,
@@ -752,7 +966,7 @@ fn solid(ctx: &Ctx, pts: &Profile, field: &str) -> Result<SolidOfRevolution, Dec
             ctx.string(a, Quantity::Length, &format!("{at}[0]"))?,
             ctx.string(b, Quantity::Length, &format!("{at}[1]"))?,
         );
-        let s_val = ctx.q(&s, Quantity::Length, &format!("{at}[0]"))?;
+        let s_val = ctx.q_in(&s, Quantity::Length, &COORDINATE, &format!("{at}[0]"))?;
         let r_val = ctx.q(&r, Quantity::Length, &format!("{at}[1]"))?;
         if r_val < 0.0 {
             return Err(ctx.err(
@@ -762,6 +976,13 @@ fn solid(ctx: &Ctx, pts: &Profile, field: &str) -> Result<SolidOfRevolution, Dec
                 "a radius must not be negative; expected a length >= 0",
             ));
         }
+        let r_val = ctx.within(
+            &r,
+            r_val,
+            Quantity::Length,
+            &COORDINATE,
+            &format!("{at}[1]"),
+        )?;
         v.push((s_val, r_val));
         raw.push([s, r]);
     }
@@ -785,6 +1006,21 @@ fn solid(ctx: &Ctx, pts: &Profile, field: &str) -> Result<SolidOfRevolution, Dec
             None => ctx.err(pts.span().start, field, None, format!("{e}. {EG}")),
         }
     })?;
+    let (s0, s1) = solid.s_range();
+    let size = [
+        (s1 - s0, "its length"),
+        (solid.max_radius(), "its largest radius"),
+    ];
+    if let Some((x, what)) = size.iter().find(|(x, _)| *x < MIN_SIZE) {
+        return Err(ctx.err(
+            pts.span().start,
+            field,
+            None,
+            format!(
+                "{what} is {x:e} m, below 1 mm: no limiter or overpack (not even a scale model's) is that small; check the units of its points"
+            ),
+        ));
+    }
     // A flat face (points at one s, and the end faces that join the first and last points to the
     // axis) runs one way; one that turns back (r 0 -> 2 -> 1 at one s) retraces itself: the
     // meridian folds back and the solid it describes is not what was meant.
@@ -818,7 +1054,13 @@ fn solid(ctx: &Ctx, pts: &Profile, field: &str) -> Result<SolidOfRevolution, Dec
     Ok(solid)
 }
 
-fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material, DeckError> {
+/// A `[materials.NAME]` table; `v0` is the impact speed (m/s), the bound of z = a + b v.
+fn material(
+    ctx: &Ctx,
+    name: &str,
+    m: &Spanned<RawMaterial>,
+    v0: f64,
+) -> Result<Material, DeckError> {
     let at = |n: &str| format!("materials.{name}.{n}");
     let r = m.get_ref();
     let law = match (&r.coupon, &r.lockup_strain) {
@@ -884,12 +1126,28 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
         (Some(a), None, None) => {
             let a = ctx.num(a, 0.0, 100.0, false, &at("dynamic.a"), "the intercept a of z = a + b v")?;
             let b = match &d.b {
-                Some(b) => ctx.q(b, Quantity::InverseVelocity, &at("dynamic.b"))?,
+                Some(bs) => {
+                    let b = ctx.q(bs, Quantity::InverseVelocity, &at("dynamic.b"))?;
+                    let shown = Some(format!("\"{}\"", bs.get_ref()));
+                    if b < 0.0 {
+                        return Err(ctx.err(bs.span().start, &at("dynamic.b"), shown, "the slope b of z = a + b v must not be negative; expected an inverse velocity >= 0, e.g. \"0.01 s/m\""));
+                    }
+                    if a + b * v0 >= Z_MAX {
+                        return Err(ctx.err(
+                            bs.span().start,
+                            &at("dynamic.b"),
+                            shown,
+                            format!(
+                                "z = a + b v at the impact speed V0 = {v0:.4} m/s is {:.4e}, not below {Z_MAX} (the range (0, {Z_MAX}) of every dynamic multiplier in the deck); expected an inverse velocity >= 0 and below (100 - a) / V0 = {:.4} s/m, e.g. \"0.01 s/m\"",
+                                a + b * v0,
+                                (Z_MAX - a) / v0
+                            ),
+                        ));
+                    }
+                    b
+                }
                 None => 0.0,
             };
-            if b < 0.0 {
-                return Err(ctx.err(r.dynamic.span().start, &at("dynamic.b"), None, "the slope b of z = a + b v must not be negative; expected e.g. \"0.01 s/m\""));
-            }
             DynamicLaw::Linear { a, b }
         }
         (None, Some(c), None) => DynamicLaw::Constant(ctx.num(c, 0.0, 100.0, false, &at("dynamic.constant"), "a constant dynamic multiplier z")?),
@@ -901,6 +1159,9 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
                 let (v, z) = ctx.two(row, &at(&format!("dynamic.table[{i}]")), "a row [velocity, z], e.g. [\"15 m/s\", 1.2]")?;
                 let (v, z) = (ctx.string(v, Quantity::Velocity, &fi(0))?, ctx.number(z, &fi(1), "a dynamic multiplier z")?);
                 let vv = ctx.q(&v, Quantity::Velocity, &fi(0))?;
+                if vv >= 0.0 {
+                    ctx.within(&v, vv, Quantity::Velocity, &VELOCITY, &fi(0))?;
+                }
                 let zz = ctx.num(&z, 0.0, 100.0, false, &fi(1), "a dynamic multiplier z")?;
                 if vs.last().is_some_and(|&p: &f64| vv <= p) || (i == 0 && vv < 0.0) {
                     return Err(ctx.err(row.span().start, &at("dynamic.table"), Some(format!("\"{}\"", v.get_ref())), "velocities must start at >= 0 and increase strictly"));
@@ -932,7 +1193,7 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
         )?;
         let t = ctx.string(t, Quantity::Temperature, &fi(0))?;
         let f = ctx.number(f, &fi(1), "a crush-strength factor")?;
-        let tk = ctx.q(&t, Quantity::Temperature, &fi(0))?;
+        let tk = ctx.q_in(&t, Quantity::Temperature, &TEMPERATURE, &fi(0))?;
         let ff = ctx.num(
             &f,
             0.0,
@@ -1079,12 +1340,20 @@ fn coupon(ctx: &Ctx, c: &S, field: &str) -> Result<PressureLaw, DeckError> {
     })
 }
 
+/// What the checks of a limiter need of the package: its mass (kg) and the acceptance limit
+/// (in g).
+struct Loads {
+    mass: f64,
+    peak_g: f64,
+}
+
 #[allow(clippy::too_many_arguments)]
 fn limiter(
     ctx: &Ctx,
     r: &RawLimiter,
     at_offset: usize,
     end: End,
+    loads: &Loads,
     names: &[String],
     materials: &mut Vec<Material>,
     overpack: &SolidOfRevolution,
@@ -1111,21 +1380,36 @@ fn limiter(
         Quantity::Mass,
         &f("mass"),
     )?;
-    let k_u = ctx.pos(
-        &need(
-            r.unloading_stiffness.as_ref(),
-            "unloading_stiffness",
-            "\"1.5e7 lbf/in\"",
-        )?,
-        Quantity::Stiffness,
-        &f("unloading_stiffness"),
+    let k_u_raw = need(
+        r.unloading_stiffness.as_ref(),
+        "unloading_stiffness",
+        "\"1.5e7 lbf/in\"",
     )?;
+    let k_u = ctx.pos(&k_u_raw, Quantity::Stiffness, &f("unloading_stiffness"))?;
     let env_raw = r.envelope.as_ref().ok_or_else(|| ctx.err(at_offset, &f("envelope"), None, "missing; expected the envelope profile, e.g. envelope = [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"))?;
     let envelope = solid(ctx, env_raw, &f("envelope"))?;
     let (s0, s1) = envelope.s_range();
+    // the elastic spring-back F / k_u of the unloading line at the acceptance deceleration must
+    // be shorter than the limiter itself: a softer line is not an unloading line (and makes the
+    // drop's elastic energy F^2 / 2 k_u overflow)
+    let size = (s1 - s0).max(envelope.max_radius());
+    let force = loads.mass * loads.peak_g * G0;
+    let k_min = force / size;
+    if k_u < k_min {
+        return Err(ctx.err(
+            k_u_raw.span().start,
+            &f("unloading_stiffness"),
+            Some(format!("\"{}\"", k_u_raw.get_ref())),
+            format!(
+                "an unloading line this soft is not physical: at the acceptance deceleration the package's force M x peak_g = {force:.4e} N would spring back F / k_u = {:.4e} m, more than the limiter's size {size:.4} m (the larger of its envelope's length and radius); expected a stiffness of at least {k_min:.4e} N/m ({:.4e} lbf/in), e.g. \"2e7 lbf/in\" for a 130 t package",
+                force / k_u,
+                k_min / (crate::units::POUND_FORCE / crate::units::INCH)
+            ),
+        ));
+    }
     let centroid_s = match &r.centroid {
         Some(c) => {
-            let v = ctx.q(c, Quantity::Length, &f("centroid"))?;
+            let v = ctx.q_in(c, Quantity::Length, &COORDINATE, &f("centroid"))?;
             if v < s0 || v > s1 {
                 return Err(ctx.err(
                     c.span().start,
@@ -1206,10 +1490,16 @@ fn limiter(
     }
     let attachment = match &r.attachment {
         Some(a) => Some(Attachment {
-            axial: ctx.pos(&a.get_ref().axial, Quantity::Force, &f("attachment.axial"))?,
-            transverse: ctx.pos(
+            axial: ctx.pos_in(
+                &a.get_ref().axial,
+                Quantity::Force,
+                &FORCE,
+                &f("attachment.axial"),
+            )?,
+            transverse: ctx.pos_in(
                 &a.get_ref().transverse,
                 Quantity::Force,
+                &FORCE,
                 &f("attachment.transverse"),
             )?,
         }),
@@ -1373,6 +1663,22 @@ fn fd_curve(
                 row[1]
             )));
         }
+        for (x, r, q, k) in [
+            (d, &COORDINATE, Quantity::Length, 0),
+            (f, &FORCE, Quantity::Force, 1),
+        ] {
+            if !r.contains(x) {
+                return Err(bad(format!(
+                    "{file} line {lineno}, column {}: {} {} is out of range: expected {}, {} ({})",
+                    k + 1,
+                    row[k],
+                    if k == 0 { &du } else { &fu },
+                    q.expected(),
+                    r.text,
+                    r.why
+                )));
+            }
+        }
         crush.push(d);
         force.push(f);
     }
@@ -1453,7 +1759,12 @@ fn zones(
                 ))
             }
         };
-        let strength = ctx.pos(&z.crush_strength, Quantity::Pressure, &f("crush_strength"))?;
+        let strength = ctx.pos_in(
+            &z.crush_strength,
+            Quantity::Pressure,
+            &CRUSH_STRENGTH,
+            &f("crush_strength"),
+        )?;
         if out
             .iter()
             .any(|o: &HoneycombZone| &o.name == z.name.get_ref())
@@ -1470,7 +1781,12 @@ fn zones(
             let gr = g.get_ref();
             let b = |v: &Option<S>, n: &str, default: f64| -> Result<f64, DeckError> {
                 match v {
-                    Some(v) => ctx.q(v, Quantity::Length, &f(&format!("regions[{j}].{n}"))),
+                    Some(v) => ctx.q_in(
+                        v,
+                        Quantity::Length,
+                        &COORDINATE,
+                        &f(&format!("regions[{j}].{n}")),
+                    ),
                     None => Ok(default),
                 }
             };

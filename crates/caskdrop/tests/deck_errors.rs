@@ -35,6 +35,13 @@ fn line_of(text: &str) -> usize {
         + 1
 }
 
+/// 1-based column of the unique occurrence of `text` in the example deck.
+fn line_col(text: &str) -> usize {
+    assert_eq!(HISTAR100_TOML.matches(text).count(), 1, "`{text}`");
+    let at = HISTAR100_TOML.find(text).unwrap();
+    at - HISTAR100_TOML[..at].rfind('\n').map_or(0, |i| i + 1) + 1
+}
+
 fn has(e: &DeckError, words: &[&str]) {
     let shown = e.to_string();
     for w in words {
@@ -711,13 +718,14 @@ fn inertia_parts_overflowing() {
     );
     let src = src.replacen("drop_height = \"9 m\"                # 10 CFR", "# ", 1);
     let e = parse_deck(&src, FILE, None).unwrap_err();
-    let line = src[..src.find("radius = \"1e200").unwrap()]
+    // the part's mass is out of range before its inertia could overflow
+    let line = src[..src.find("mass = \"1e30 kg").unwrap()]
         .matches('\n')
         .count()
         + 1;
     assert_eq!(e.line, line);
-    assert_eq!(e.field, "package.inertia_parts[0].radius");
-    has(&e, &["overflows"]);
+    assert_eq!(e.field, "package.inertia_parts[0].mass");
+    has(&e, &["out of range", "at most 2000 t"]);
 }
 
 // ---------------------------------------------------------------- points and rows of two
@@ -903,4 +911,238 @@ fn missing_acceptance_table() {
     assert_eq!(e.line, 1);
     assert_eq!(e.field, "acceptance");
     has(&e, &["missing field `acceptance`", "peak_g = \"60 g\""]);
+}
+
+// ---------------------------------------------------------------- physically sensible ranges
+
+#[test]
+fn absurd_package_mass() {
+    let (e, line) = fails("mass = \"282000 lb\"", "mass = \"1e300 lb\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.mass");
+    assert_eq!(e.value.as_deref(), Some("\"1e300 lb\""));
+    has(&e, &["out of range", "a mass", "from 0.1 kg to 2000 t"]);
+}
+
+#[test]
+fn absurd_envelope_length() {
+    let (e, line) = fails("[\"140.510 in\", \"50 in\"]]", "[\"1e300 in\", \"50 in\"]]");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.envelope[2][0]");
+    has(&e, &["out of range", "a length", "within 100 m"]);
+}
+
+#[test]
+fn absurd_overpack_radius() {
+    let (e, line) = fails(
+        "profile = [[\"-101.5625 in\", \"48 in\"]",
+        "profile = [[\"-101.5625 in\", \"1e300 in\"]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "overpack.profile[0][1]");
+    has(&e, &["out of range", "within 100 m"]);
+}
+
+#[test]
+fn absurd_cg() {
+    let (e, line) = fails("cg = \"0 in\"", "cg = \"1e300 in\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.cg");
+    has(&e, &["out of range", "within 100 m"]);
+}
+
+#[test]
+fn absurd_drop_heights() {
+    for h in ["1e300 m", "1e-300 m"] {
+        let (e, line) = fails("drop_height = \"9 m\"", &format!("drop_height = \"{h}\""));
+        assert_eq!(e.line, line);
+        assert_eq!(e.field, "package.drop_height");
+        has(&e, &["out of range", "from 1 mm to 1 km"]);
+    }
+}
+
+#[test]
+fn a_limiter_too_small_to_be_one() {
+    let (e, line) = fails(
+        "envelope = [[\"81.5625 in\", \"64 in\"], [\"134.711 in\", \"64 in\"], [\"140.510 in\", \"50 in\"]]",
+        "envelope = [[\"81.5625 in\", \"64 in\"], [\"81.5626 in\", \"64 in\"]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.envelope");
+    has(&e, &["its length is", "below 1 mm"]);
+}
+
+#[test]
+fn unloading_stiffness_too_soft_to_be_physical() {
+    let (e, line) = fails(
+        "unloading_stiffness = \"2e7 lbf/in\"",
+        "unloading_stiffness = \"1e-300 lbf/in\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.unloading_stiffness");
+    assert_eq!(e.value.as_deref(), Some("\"1e-300 lbf/in\""));
+    // M x 60 g = 127913 kg x 588.4 m/s^2 = 7.5264e7 N over the envelope radius 1.6256 m
+    has(
+        &e,
+        &[
+            "not physical",
+            "7.5264e7 N",
+            "1.6256 m",
+            "a stiffness of at least 4.6299e7 N/m",
+        ],
+    );
+}
+
+#[test]
+fn unloading_stiffness_just_above_the_bound_is_accepted() {
+    let (src, _) = edited(
+        "unloading_stiffness = \"2e7 lbf/in\"",
+        "unloading_stiffness = \"4.64e7 N/m\"",
+    );
+    parse_deck(&src, FILE, None).unwrap();
+}
+
+#[test]
+fn inertia_no_mass_distribution_can_have() {
+    let (e, line) = fails(
+        "inertia = \"1.443e9 lb in^2\"",
+        "inertia = \"1.443e12 lb in^2\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.inertia");
+    has(
+        &e,
+        &[
+            "radius of gyration",
+            "largest distance from the CG",
+            "a mass moment of inertia",
+        ],
+    );
+}
+
+#[test]
+fn inertia_far_too_small() {
+    let (e, line) = fails(
+        "inertia = \"1.443e9 lb in^2\"",
+        "inertia = \"1.443 lb in^2\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.inertia");
+    has(&e, &["below a thousandth", "overall length 7.1379 m"]);
+}
+
+#[test]
+fn absurd_crush_strength() {
+    let (e, line) = fails(
+        "crush_strength = \"2000 psi\"",
+        "crush_strength = \"1e300 psi\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[0].crush_strength");
+    has(&e, &["out of range", "a pressure", "from 1 kPa to 1 GPa"]);
+}
+
+#[test]
+fn peak_g_limit_that_cannot_be_met() {
+    let (e, line) = fails("peak_g = \"60 g\"", "peak_g = \"0.5 g\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "acceptance.peak_g");
+    has(&e, &["out of range", "above 1 g"]);
+}
+
+#[test]
+fn dynamic_slope_beyond_the_multiplier_range() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { a = 1.0, b = \"100 s/m\" }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic.b");
+    assert_eq!(e.value.as_deref(), Some("\"100 s/m\""));
+    // V0 = sqrt(2 g0 9 m) = 13.2861 m/s; (100 - 1) / V0 = 7.4514 s/m
+    has(
+        &e,
+        &["V0 = 13.2861 m/s", "7.4514 s/m", "an inverse velocity"],
+    );
+}
+
+#[test]
+fn negative_dynamic_slope_points_at_b() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { a = 1.0, b = \"-0.01 s/m\" }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.column, line_col("b = \"0.01 s/m\"") + 4);
+    assert_eq!(e.field, "materials.al5052.dynamic.b");
+    assert_eq!(e.value.as_deref(), Some("\"-0.01 s/m\""));
+    has(&e, &["must not be negative", "an inverse velocity >= 0"]);
+}
+
+#[test]
+fn material_temperature_below_absolute_zero() {
+    let (e, line) = fails(
+        "temperature = [[\"-29 C\", 1.0], [\"38 C\", 1.0]]",
+        "temperature = [[\"-500 C\", 1.0], [\"38 C\", 1.0]]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.temperature[0][0]");
+    assert_eq!(e.value.as_deref(), Some("\"-500 C\""));
+    has(&e, &["out of range", "above absolute zero"]);
+}
+
+#[test]
+fn absurd_dynamic_table_velocity() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { table = [[\"0 m/s\", 1.0], [\"1e300 m/s\", 1.2]] }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic.table[1][0]");
+    has(&e, &["out of range", "a velocity", "from 0 to 1000 m/s"]);
+}
+
+#[test]
+fn absurd_attachment_capacity() {
+    let (e, line) = fails("axial = \"2000 kip\"", "axial = \"1e300 kip\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.attachment.axial");
+    has(&e, &["out of range", "a force", "at most 1e12 N"]);
+}
+
+#[test]
+fn absurd_region_bound() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "regions = [{ s_min = \"122.851 in\", r_min = \"1e300 in\" }]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].regions[0].r_min");
+    has(&e, &["out of range", "within 100 m"]);
+}
+
+#[test]
+fn fd_curve_with_an_absurd_force() {
+    let dir = temp_dir("fdbig");
+    std::fs::write(
+        dir.join("fd.csv"),
+        "crush [in],force [kip]\n0,0\n5,1000\n10,1e300\n",
+    )
+    .unwrap();
+    let (src, line) = edited(
+        "centroid = \"113 in\"",
+        "centroid = \"113 in\"\nfd_curve = \"fd.csv\"",
+    );
+    let e = parse_deck(&src, FILE, Some(&dir)).unwrap_err();
+    assert_eq!(e.line, line + 1);
+    assert_eq!(e.field, "limiters.top.fd_curve");
+    has(
+        &e,
+        &[
+            "fd.csv line 4, column 2",
+            "1e300 kip",
+            "out of range",
+            "at most 1e12 N",
+        ],
+    );
 }
