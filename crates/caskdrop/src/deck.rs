@@ -651,6 +651,29 @@ pub fn builtin_example() -> Result<Package, DeckError> {
 
 // ---------------------------------------------------------------- building the package
 
+/// A material or zone name: not empty, and free of the characters that the names derived from it
+/// use as separators (`MATERIAL@ZONE#2` for a zone's own copy of a material, `--fit a,b`,
+/// ties `K=S`), so that every name the calibration writes and reads back stays unambiguous.
+fn check_name(ctx: &Ctx, name: &str, at: usize, field: &str, what: &str) -> Result<(), DeckError> {
+    let bad: Vec<char> = name.chars().filter(|c| "@#,=".contains(*c)).collect();
+    if name.trim().is_empty() || !bad.is_empty() {
+        return Err(ctx.err(
+            at,
+            field,
+            Some(format!("\"{name}\"")),
+            if bad.is_empty() {
+                format!("the {what} name is empty; expected a name such as \"al5052\" or \"E\"")
+            } else {
+                format!(
+                    "the {what} name contains '{}'; expected a name without @ # , = (they separate the names derived from it: MATERIAL@ZONE for a zone's own copy of a material, parameter lists, ties K=S)",
+                    bad[0]
+                )
+            },
+        ));
+    }
+    Ok(())
+}
+
 fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     let rp = raw.package.get_ref();
     let mass = ctx.pos_in(&rp.mass, Quantity::Mass, &PACKAGE_MASS, "package.mass")?;
@@ -707,6 +730,13 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     let mut names: Vec<String> = Vec::new();
     let mut materials = Vec::new();
     for (name, m) in &raw.materials {
+        check_name(
+            ctx,
+            name,
+            m.span().start,
+            &format!("materials.{name}"),
+            "material",
+        )?;
         materials.push(material(ctx, name, m, v0)?);
         names.push(name.clone());
     }
@@ -896,6 +926,14 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
                 "the inertia {inertia:.4e} kg m^2{from} gives a radius of gyration k = sqrt(I / M) = {k:.4e} m, {why}; expected {}, with k between {k_min:.4e} m and {d_max:.4} m",
                 Quantity::Inertia.expected()
             ),
+        ));
+    }
+    if rp.name.get_ref().trim().is_empty() {
+        return Err(ctx.err(
+            rp.name.span().start,
+            "package.name",
+            Some(format!("\"{}\"", rp.name.get_ref())),
+            "the name is empty; expected the package's name, shown in every report, e.g. name = \"my cask\"",
         ));
     }
     Ok(Package {
@@ -1094,7 +1132,7 @@ fn material(
             }
         }
         (Some(c), Some(_)) => {
-            return Err(ctx.err(c.span().start, &at("coupon"), None, "give either a coupon table or lockup_strain (analytic law), not both"))
+            return Err(ctx.err(c.span().start, &at("coupon"), Some(format!("\"{}\"", c.get_ref())), "give either a coupon table or lockup_strain (analytic law), not both"))
         }
         (None, None) => {
             return Err(ctx.err(
@@ -1164,7 +1202,11 @@ fn material(
                 }
                 let zz = ctx.num(&z, 0.0, 100.0, false, &fi(1), "a dynamic multiplier z")?;
                 if vs.last().is_some_and(|&p: &f64| vv <= p) || (i == 0 && vv < 0.0) {
-                    return Err(ctx.err(row.span().start, &at("dynamic.table"), Some(format!("\"{}\"", v.get_ref())), "velocities must start at >= 0 and increase strictly"));
+                    let why = match vs.last() {
+                        Some(p) => format!("{vv} m/s is not above the previous row's {p} m/s"),
+                        None => format!("{vv} m/s is negative"),
+                    };
+                    return Err(ctx.err(v.span().start, &fi(0), Some(format!("\"{}\"", v.get_ref())), format!("{why}; expected a velocity, the velocities starting at >= 0 and increasing strictly")));
                 }
                 vs.push(vv);
                 zs.push(zz);
@@ -1207,10 +1249,10 @@ fn material(
             .is_some_and(|&(p, _): &(f64, f64)| tk <= p)
         {
             return Err(ctx.err(
-                row.span().start,
-                &at("temperature"),
+                t.span().start,
+                &fi(0),
                 Some(format!("\"{}\"", t.get_ref())),
-                "temperatures must increase strictly",
+                "temperatures must increase strictly; expected a temperature above the previous row's",
             ));
         }
         temperature_factor.push((tk, ff));
@@ -1728,7 +1770,7 @@ fn zones(
             at_offset,
             &format!("{at}.zones"),
             None,
-            "missing: a limiter needs at least one honeycomb zone ([[limiters.top.zones]])",
+            format!("missing: a limiter needs at least one honeycomb zone ([[{at}.zones]]), or an fd_curve"),
         ));
     }
     let mut out = Vec::new();
@@ -1759,6 +1801,13 @@ fn zones(
                 ))
             }
         };
+        check_name(
+            ctx,
+            z.name.get_ref(),
+            z.name.span().start,
+            &f("name"),
+            "zone",
+        )?;
         let strength = ctx.pos_in(
             &z.crush_strength,
             Quantity::Pressure,
@@ -1796,12 +1845,52 @@ fn zones(
                 r_min: b(&gr.r_min, "r_min", 0.0)?,
                 r_max: b(&gr.r_max, "r_max", f64::INFINITY)?,
             };
-            if region.s_min >= region.s_max || region.r_min >= region.r_max || region.r_min < 0.0 {
+            // at the bound that makes the region empty (the upper one when both are given)
+            let at_bound = |upper: &Option<S>, lower: &Option<S>, un: &str, ln: &str| {
+                let spot = |v: &S, n: &str| {
+                    (
+                        v.span().start,
+                        f(&format!("regions[{j}].{n}")),
+                        Some(format!("\"{}\"", v.get_ref())),
+                    )
+                };
+                match (upper, lower) {
+                    (Some(v), _) => spot(v, un),
+                    (None, Some(v)) => spot(v, ln),
+                    // both open: never empty
+                    (None, None) => (g.span().start, f(&format!("regions[{j}]")), None),
+                }
+            };
+            if let (Some(v), true) = (&gr.r_min, region.r_min < 0.0) {
                 return Err(ctx.err(
-                    g.span().start,
-                    &f(&format!("regions[{j}]")),
-                    None,
-                    "an empty region: expected s_min < s_max and 0 <= r_min < r_max",
+                    v.span().start,
+                    &f(&format!("regions[{j}].r_min")),
+                    Some(format!("\"{}\"", v.get_ref())),
+                    "a radius must not be negative; expected a length >= 0 (an omitted r_min is 0, the axis)",
+                ));
+            }
+            if region.s_min >= region.s_max {
+                let (off, field, value) = at_bound(&gr.s_max, &gr.s_min, "s_max", "s_min");
+                return Err(ctx.err(
+                    off,
+                    &field,
+                    value,
+                    format!(
+                        "an empty region: s_max = {:.4} m is not above s_min = {:.4} m; expected s_min < s_max (a region is s_min <= s < s_max)",
+                        region.s_max, region.s_min
+                    ),
+                ));
+            }
+            if region.r_min >= region.r_max {
+                let (off, field, value) = at_bound(&gr.r_max, &gr.r_min, "r_max", "r_min");
+                return Err(ctx.err(
+                    off,
+                    &field,
+                    value,
+                    format!(
+                        "an empty region: r_max = {:.4} m is not above r_min = {:.4} m; expected 0 <= r_min < r_max (a region is r_min <= r < r_max)",
+                        region.r_max, region.r_min
+                    ),
                 ));
             }
             if !region_has_honeycomb(&region, envelope, core) {

@@ -223,8 +223,16 @@ fn empty_region() {
         "regions = [{ s_min = \"122.851 in\", s_max = \"100 in\" }]",
     );
     assert_eq!(e.line, line);
-    assert_eq!(e.field, "limiters.top.zones[1].regions[0]");
-    has(&e, &["s_min < s_max"]);
+    // at the bound that empties it
+    assert_eq!(e.field, "limiters.top.zones[1].regions[0].s_max");
+    assert_eq!(e.value.as_deref(), Some("\"100 in\""));
+    has(
+        &e,
+        &[
+            "s_max = 2.5400 m is not above s_min = 3.1204 m",
+            "s_min < s_max",
+        ],
+    );
 }
 
 #[test]
@@ -466,7 +474,7 @@ fn temperatures_not_increasing() {
         "temperature = [[\"-29 C\", 1.0], [\"-30 C\", 1.0]]",
     );
     assert_eq!(e.line, line);
-    assert_eq!(e.field, "materials.al5052.temperature");
+    assert_eq!(e.field, "materials.al5052.temperature[1][0]");
     assert_eq!(e.value.as_deref(), Some("\"-30 C\""));
     has(&e, &["increase strictly"]);
 }
@@ -1145,4 +1153,88 @@ fn fd_curve_with_an_absurd_force() {
             "at most 1e12 N",
         ],
     );
+}
+
+// ---------------------------------------------------------------- the field that is wrong
+
+#[test]
+fn region_with_a_negative_inner_radius() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "regions = [{ s_min = \"122.851 in\", r_min = \"-5 in\" }]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].regions[0].r_min");
+    assert_eq!(e.value.as_deref(), Some("\"-5 in\""));
+    has(&e, &["must not be negative", "a length >= 0"]);
+}
+
+#[test]
+fn region_with_r_max_below_r_min() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\", r_max = \"20 in\" }]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].regions[0].r_max");
+    assert_eq!(e.value.as_deref(), Some("\"20 in\""));
+    has(&e, &["not above r_min", "0 <= r_min < r_max"]);
+}
+
+#[test]
+fn dynamic_table_velocities_not_increasing() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { table = [[\"10 m/s\", 1.0], [\"5 m/s\", 1.2]] }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.dynamic.table[1][0]");
+    assert_eq!(e.value.as_deref(), Some("\"5 m/s\""));
+    has(
+        &e,
+        &[
+            "5 m/s is not above the previous row's 10 m/s",
+            "increasing strictly",
+        ],
+    );
+}
+
+#[test]
+fn material_name_with_a_separator() {
+    let (e, line) = fails("[materials.al5052]", "[materials.\"al@5052\"]");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al@5052");
+    assert_eq!(e.value.as_deref(), Some("\"al@5052\""));
+    has(&e, &["contains '@'", "MATERIAL@ZONE"]);
+}
+
+#[test]
+fn zone_name_with_a_separator() {
+    let (e, line) = fails("name = \"E\"", "name = \"E,K\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[0].name");
+    assert_eq!(e.value.as_deref(), Some("\"E,K\""));
+    has(&e, &["contains ','"]);
+}
+
+#[test]
+fn empty_package_name() {
+    let (e, line) = fails(
+        "name = \"HI-STAR 100-like (geometry inferred)\"",
+        "name = \" \"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "package.name");
+    has(&e, &["the name is empty"]);
+}
+
+#[test]
+fn bottom_limiter_without_zones_names_its_own_table() {
+    let (e, line) = fails(
+        "[limiters.bottom]\nsame_as = \"top\"",
+        "[limiters.bottom]\nmass = \"15000 lb\"\nunloading_stiffness = \"2e7 lbf/in\"\nenvelope = [[\"81.5625 in\", \"64 in\"], [\"140.510 in\", \"64 in\"]]\n#",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.bottom.zones");
+    has(&e, &["[[limiters.bottom.zones]]"]);
 }
