@@ -63,7 +63,7 @@ struct RawDeck {
     overpack: Spanned<RawSolid>,
     materials: BTreeMap<String, Spanned<RawMaterial>>,
     limiters: RawLimiters,
-    /// read by [`parse_design`]
+    /// read by [`design_spec`] (after the rest, so that its errors come in file order)
     #[serde(default, rename = "design")]
     _design: Option<toml::Value>,
 }
@@ -218,7 +218,7 @@ const COORDINATE: Range = Range {
     lo: -100.0,
     lo_closed: true,
     hi: 100.0,
-    text: "within 100 m of the datum (or of the axis)",
+    text: "within 100 m of the datum, or of the axis",
     why: "no transport package comes near 100 m: the largest are some 15 m long and 6 m across",
 };
 /// The smallest length and largest radius of a profile.
@@ -229,7 +229,7 @@ const DROP_HEIGHT: Range = Range {
     lo_closed: true,
     hi: 1000.0,
     text: "from 1 mm to 1 km",
-    why: "the regulatory drops are 0.3 m to 9 m (10 CFR 71.71, 71.73); 1 km gives 140 m/s, above any impact test",
+    why: "the regulatory drops are 0.3 m to 9 m, 10 CFR 71.71 and 71.73; 1 km gives 140 m/s, above any impact test",
 };
 /// The acceptance limit on the peak deceleration.
 const PEAK_G: Range = Range {
@@ -237,7 +237,7 @@ const PEAK_G: Range = Range {
     lo_closed: false,
     hi: 1e4 * G0,
     text: "above 1 g and at most 10000 g",
-    why: "a limit at or below 1 g can never be met (the target alone holds the package up with 1 g); limits are some 50 g to a few hundred g",
+    why: "a limit at or below 1 g can never be met, as the target alone holds the package up with 1 g; limits are some 50 g to a few hundred g",
 };
 /// A zone's crush strength p_c.
 const CRUSH_STRENGTH: Range = Range {
@@ -245,14 +245,14 @@ const CRUSH_STRENGTH: Range = Range {
     lo_closed: true,
     hi: 1e9,
     text: "from 1 kPa to 1 GPa",
-    why: "from below the softest crushable foams (some 10 kPa) to far above the strongest crush materials (dense honeycomb and wood, tens of MPa)",
+    why: "from below the softest crushable foams, some 10 kPa, to far above the strongest crush materials, dense honeycomb and wood at tens of MPa",
 };
 /// An attachment capacity or a force of a user F-d curve.
 const FORCE: Range = Range {
     lo: 0.0,
     lo_closed: true,
     hi: 1e12,
-    text: "at most 1e12 N (2.2e8 kip)",
+    text: "at most 1e12 N = 2.2e8 kip",
     why: "the force that stops 2000 t at 50000 g",
 };
 /// A temperature (K).
@@ -260,8 +260,8 @@ const TEMPERATURE: Range = Range {
     lo: 0.0,
     lo_closed: false,
     hi: 2000.0,
-    text: "above absolute zero (0 K = -273.15 C) and at most 2000 K",
-    why: "no limiter material is solid above 2000 K (steel melts near 1800 K)",
+    text: "above absolute zero, 0 K = -273.15 C, and at most 2000 K",
+    why: "no limiter material is solid above 2000 K: steel melts near 1800 K",
 };
 /// A crush velocity of a dynamic multiplier table.
 const VELOCITY: Range = Range {
@@ -269,10 +269,24 @@ const VELOCITY: Range = Range {
     lo_closed: true,
     hi: 1000.0,
     text: "from 0 to 1000 m/s",
-    why: "far above any impact speed (a 1 km drop gives 140 m/s)",
+    why: "far above any impact speed: a 1 km drop gives 140 m/s",
 };
 /// The largest dynamic multiplier z; also the bound on z = a + b v at the impact speed.
 const Z_MAX: f64 = 100.0;
+
+/// `x` with 5 significant digits: plain between 0.001 and 1e6, else with an exponent.
+fn short(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) || !x.is_finite() {
+        return format!("{x:.4e}");
+    }
+    let digits = (4 - x.abs().log10().floor() as i64).max(0) as usize;
+    let t = format!("{x:.digits$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
 
 impl Range {
     fn contains(&self, x: f64) -> bool {
@@ -413,7 +427,8 @@ impl Ctx<'_> {
             field,
             Some(format!("\"{}\"", v.get_ref())),
             format!(
-                "{x:e} {} is out of range: expected {}, {} ({})",
+                "{} {} is out of range: expected {}, {}; {}",
+                short(x),
                 q.si_unit(),
                 q.expected(),
                 range.text,
@@ -472,7 +487,23 @@ pub fn parse_deck(src: &str, file: &str, dir: Option<&Path>) -> Result<Package, 
         dir: dir.map(Path::to_path_buf),
     };
     let raw: RawDeck = toml::from_str(src).map_err(|e| toml_error(&ctx, &e))?;
-    build(&ctx, raw)
+    let package = build(&ctx, raw)?;
+    // the [design] table is part of the deck: `check` and every command refuse a bad one, and
+    // its zone names must be the package's
+    let (_, zone_at) = design_spec(&ctx)?;
+    let zones = crate::design::cases::zone_names(&package);
+    if let Some((name, at)) = zone_at.iter().find(|(n, _)| !zones.contains(n)) {
+        return Err(ctx.err(
+            *at,
+            &format!("design.zone_factors.{name}"),
+            None,
+            format!(
+                "no such zone; expected the name of one of the package's zones: {}",
+                zones.join(", ")
+            ),
+        ));
+    }
+    Ok(package)
 }
 
 /// Whether `k` is a TOML key as written left of `=` (bare or dotted, maybe quoted).
@@ -1711,7 +1742,7 @@ fn fd_curve(
         ] {
             if !r.contains(x) {
                 return Err(bad(format!(
-                    "{file} line {lineno}, column {}: {} {} is out of range: expected {}, {} ({})",
+                    "{file} line {lineno}, column {}: {} {} is out of range: expected {}, {}; {}",
                     k + 1,
                     row[k],
                     if k == 0 { &du } else { &fu },
@@ -2041,7 +2072,7 @@ struct RawDesignDeck {
 struct RawDesign {
     crush_factors: Option<Spanned<Vec<F>>>,
     weight_factors: Option<Spanned<Vec<F>>>,
-    temperatures: Option<Vec<S>>,
+    temperatures: Option<Spanned<Vec<S>>>,
     ambient: Option<S>,
     zones: Option<S>,
     #[serde(default)]
@@ -2062,29 +2093,33 @@ struct RawMonteCarlo {
 #[serde(deny_unknown_fields)]
 struct RawDist {
     dist: S,
-    value: Option<toml::Value>,
-    mean: Option<toml::Value>,
-    sd: Option<toml::Value>,
-    min: Option<toml::Value>,
-    max: Option<toml::Value>,
+    value: Option<Spanned<toml::Value>>,
+    mean: Option<Spanned<toml::Value>>,
+    sd: Option<Spanned<toml::Value>>,
+    min: Option<Spanned<toml::Value>>,
+    max: Option<Spanned<toml::Value>>,
 }
 
 /// The design study declared in a deck's optional `[design]` table (defaults where absent, see
-/// [`crate::design::DesignSpec`]). Errors name the line and column like [`parse_deck`]'s.
+/// [`crate::design::DesignSpec`]). Errors name the line and column of the offending key like
+/// [`parse_deck`]'s. [`parse_deck`] reads the table too, and also checks that the zones of
+/// `zone_factors` exist.
 pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, DeckError> {
-    use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
     let ctx = Ctx {
         file: file.to_string(),
         src,
         dir: None,
     };
-    let raw: RawDesignDeck = toml::from_str(src).map_err(|e| {
-        let off = e.span().map_or(0, |s| s.start);
-        ctx.err(off, "design", None, e.message().to_string())
-    })?;
+    design_spec(&ctx).map(|(spec, _)| spec)
+}
+
+/// The `[design]` table, and where each `zone_factors` list is (zone name, offset).
+fn design_spec(ctx: &Ctx) -> Result<(crate::design::DesignSpec, Vec<(String, usize)>), DeckError> {
+    use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
+    let raw: RawDesignDeck = toml::from_str(ctx.src).map_err(|e| toml_error(ctx, &e))?;
     let mut spec = DesignSpec::default();
     let Some(d) = raw.design else {
-        return Ok(spec);
+        return Ok((spec, Vec::new()));
     };
     let table_at = d.span().start;
     let d = d.into_inner();
@@ -2099,13 +2134,14 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
         }
         v.get_ref()
             .iter()
-            .map(|x| {
+            .enumerate()
+            .map(|(i, x)| {
                 ctx.num(
                     x,
                     0.0,
                     100.0,
                     false,
-                    field,
+                    &format!("{field}[{i}]"),
                     "a positive factor on the nominal value (1 = nominal)",
                 )
             })
@@ -2118,20 +2154,30 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
         spec.weight_factors = factors(v, "design.weight_factors")?;
     }
     if let Some(ts) = &d.temperatures {
+        if ts.get_ref().is_empty() {
+            return Err(ctx.err(
+                ts.span().start,
+                "design.temperatures",
+                None,
+                "the list is empty; expected temperatures such as [\"-29 C\", \"21 C\", \"38 C\"]",
+            ));
+        }
         spec.temperatures = ts
+            .get_ref()
             .iter()
             .enumerate()
             .map(|(i, t)| {
-                ctx.q(
+                ctx.q_in(
                     t,
                     Quantity::Temperature,
+                    &TEMPERATURE,
                     &format!("design.temperatures[{i}]"),
                 )
             })
             .collect::<Result<_, _>>()?;
     }
     if let Some(a) = &d.ambient {
-        spec.ambient = ctx.q(a, Quantity::Temperature, "design.ambient")?;
+        spec.ambient = ctx.q_in(a, Quantity::Temperature, &TEMPERATURE, "design.ambient")?;
     }
     if let Some(z) = &d.zones {
         spec.coupling = match z.get_ref().as_str() {
@@ -2142,32 +2188,51 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
             }
         };
     }
+    let mut zone_at = Vec::new();
     for (name, v) in &d.zone_factors {
+        let field = format!("design.zone_factors.{name}");
+        let fs = factors(v, &field)?;
+        if spec.coupling == ZoneCoupling::Together && fs.len() != spec.crush_factors.len() {
+            return Err(ctx.err(
+                v.span().start,
+                &field,
+                None,
+                format!(
+                    "{} factors, but crush_factors has {}; with zones = \"together\" every list must have the same length (or use zones = \"independent\")",
+                    fs.len(),
+                    spec.crush_factors.len()
+                ),
+            ));
+        }
+        zone_at.push((name.clone(), v.span().start));
         spec.zone_factors.push(ZoneFactors {
             zone: name.clone(),
-            factors: factors(v, &format!("design.zone_factors.{name}"))?,
+            factors: fs,
         });
     }
     if let Some(mc) = &d.monte_carlo {
         let m = mc.get_ref();
         if let Some(x) = &m.crush {
-            spec.monte_carlo.crush = dist(&ctx, x, "design.monte_carlo.crush", None)?;
+            spec.monte_carlo.crush = dist(ctx, x, "design.monte_carlo.crush", None)?;
         }
         if let Some(x) = &m.weight {
-            spec.monte_carlo.weight = dist(&ctx, x, "design.monte_carlo.weight", None)?;
+            spec.monte_carlo.weight = dist(ctx, x, "design.monte_carlo.weight", None)?;
         }
         if let Some(x) = &m.theta {
             spec.monte_carlo.theta_deg =
-                dist(&ctx, x, "design.monte_carlo.theta", Some(Quantity::Angle))?;
+                dist(ctx, x, "design.monte_carlo.theta", Some(Quantity::Angle))?;
         }
     }
+    // every check of DesignSpec::validate is made above at its key; this is a backstop
     spec.validate()
         .map_err(|e| ctx.err(table_at, "design", None, e.to_string()))?;
-    Ok(spec)
+    Ok((spec, zone_at))
 }
 
 /// A distribution: { dist = "normal", mean, sd, min, max }, { dist = "uniform", min, max } or
-/// { dist = "fixed", value }; numbers, or for `q` quantities with units (angles in deg).
+/// { dist = "fixed", value }; numbers (factors, which must stay positive), or for `q` quantities
+/// with units (angles in deg, which must stay within [0, 90] deg). Each error is at the key
+/// that is wrong.
 fn dist(
     ctx: &Ctx,
     x: &Spanned<RawDist>,
@@ -2177,31 +2242,44 @@ fn dist(
     use crate::design::Distribution;
     let r = x.get_ref();
     let at = x.span().start;
-    let val = |v: &Option<toml::Value>, n: &str| -> Result<Option<f64>, DeckError> {
+    let expected = match q {
+        Some(q) => q.expected().to_string(),
+        None => "a plain number (a factor, 1 = nominal)".to_string(),
+    };
+    let val = |v: &Option<Spanned<toml::Value>>, n: &str| -> Result<Option<f64>, DeckError> {
         let f = format!("{field}.{n}");
-        match (v, q) {
-            (None, _) => Ok(None),
-            (Some(toml::Value::Float(a)), None) => Ok(Some(*a)),
-            (Some(toml::Value::Integer(a)), None) => Ok(Some(*a as f64)),
-            (Some(toml::Value::String(s)), Some(q)) => {
+        let Some(v) = v else { return Ok(None) };
+        let shown = ctx.text(v.span());
+        let x = match (v.get_ref(), q) {
+            (toml::Value::Float(a), None) => *a,
+            (toml::Value::Integer(a), None) => *a as f64,
+            (toml::Value::String(s), Some(q)) => {
                 let si = parse_quantity(s, q)
-                    .map_err(|e| ctx.err(at, &f, Some(format!("\"{s}\"")), e.to_string()))?;
-                Ok(Some(if q == Quantity::Angle {
+                    .map_err(|e| ctx.err(v.span().start, &f, shown.clone(), e.to_string()))?;
+                if q == Quantity::Angle {
                     si.to_degrees()
                 } else {
                     si
-                }))
+                }
             }
-            (Some(other), _) => Err(ctx.err(
-                at,
+            (other, _) => {
+                return Err(ctx.err(
+                    v.span().start,
+                    &f,
+                    shown,
+                    format!("expected {expected}; found {}", a_type(other)),
+                ))
+            }
+        };
+        if !x.is_finite() {
+            return Err(ctx.err(
+                v.span().start,
                 &f,
-                Some(other.to_string()),
-                match q {
-                    Some(q) => format!("expected {}", q.expected()),
-                    None => "expected a plain number (a factor, 1 = nominal)".to_string(),
-                },
-            )),
+                shown,
+                format!("not a finite number; expected {expected}"),
+            ));
         }
+        Ok(Some(x))
     };
     let need = |v: Option<f64>, n: &str| {
         v.ok_or_else(|| {
@@ -2213,6 +2291,22 @@ fn dist(
             )
         })
     };
+    // an error at key `n` (at the distribution when the key is not written)
+    let bad = |n: &str, message: String| {
+        let v = match n {
+            "value" => &r.value,
+            "mean" => &r.mean,
+            "sd" => &r.sd,
+            "min" => &r.min,
+            _ => &r.max,
+        };
+        ctx.err(
+            v.as_ref().map_or(at, |v| v.span().start),
+            &format!("{field}.{n}"),
+            v.as_ref().and_then(|v| ctx.text(v.span())),
+            message,
+        )
+    };
     let d = match r.dist.get_ref().as_str() {
         "fixed" => Distribution::Fixed {
             value: need(val(&r.value, "value")?, "value")?,
@@ -2220,17 +2314,39 @@ fn dist(
         "normal" => {
             let mean = need(val(&r.mean, "mean")?, "mean")?;
             let sd = need(val(&r.sd, "sd")?, "sd")?;
-            Distribution::Normal {
-                mean,
-                sd,
-                min: val(&r.min, "min")?.unwrap_or(mean - 4.0 * sd),
-                max: val(&r.max, "max")?.unwrap_or(mean + 4.0 * sd),
+            if sd < 0.0 {
+                return Err(bad(
+                    "sd",
+                    "the standard deviation must not be negative".into(),
+                ));
             }
+            let min = val(&r.min, "min")?.unwrap_or(mean - 4.0 * sd);
+            let max = val(&r.max, "max")?.unwrap_or(mean + 4.0 * sd);
+            if mean < min {
+                return Err(bad(
+                    "min",
+                    format!("min = {min} is above the mean {mean}; expected min <= mean <= max"),
+                ));
+            }
+            if mean > max {
+                return Err(bad(
+                    "max",
+                    format!("max = {max} is below the mean {mean}; expected min <= mean <= max"),
+                ));
+            }
+            Distribution::Normal { mean, sd, min, max }
         }
-        "uniform" => Distribution::Uniform {
-            min: need(val(&r.min, "min")?, "min")?,
-            max: need(val(&r.max, "max")?, "max")?,
-        },
+        "uniform" => {
+            let min = need(val(&r.min, "min")?, "min")?;
+            let max = need(val(&r.max, "max")?, "max")?;
+            if min > max {
+                return Err(bad(
+                    "max",
+                    format!("max = {max} is below min = {min}; expected min <= max"),
+                ));
+            }
+            Distribution::Uniform { min, max }
+        }
         other => {
             return Err(ctx.err(
                 r.dist.span().start,
@@ -2240,6 +2356,42 @@ fn dist(
             ))
         }
     };
+    // the key that holds the smallest and the largest draw
+    let (lo_key, hi_key) = match d {
+        Distribution::Fixed { .. } => ("value", "value"),
+        Distribution::Normal { sd, .. } if sd == 0.0 => ("mean", "mean"),
+        _ => ("min", "max"),
+    };
+    match q {
+        None if d.lower() <= 0.0 => {
+            return Err(bad(
+                lo_key,
+                format!(
+                    "the factor can be drawn as low as {}; a crush or weight factor must stay positive: expected a smallest draw above 0",
+                    d.lower()
+                ),
+            ))
+        }
+        Some(_) if d.lower() < 0.0 => {
+            return Err(bad(
+                lo_key,
+                format!(
+                    "the drop angle can be drawn as low as {} deg; expected angles within [0, 90] deg",
+                    d.lower()
+                ),
+            ))
+        }
+        Some(_) if d.upper() > 90.0 => {
+            return Err(bad(
+                hi_key,
+                format!(
+                    "the drop angle can be drawn as high as {} deg; expected angles within [0, 90] deg",
+                    d.upper()
+                ),
+            ))
+        }
+        _ => {}
+    }
     d.validate(field)
         .map_err(|e| ctx.err(at, field, None, e.to_string()))?;
     Ok(d)

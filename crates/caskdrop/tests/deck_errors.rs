@@ -1238,3 +1238,165 @@ fn bottom_limiter_without_zones_names_its_own_table() {
     assert_eq!(e.field, "limiters.bottom.zones");
     has(&e, &["[[limiters.bottom.zones]]"]);
 }
+
+// ---------------------------------------------------------------- the [design] table
+
+#[test]
+fn design_ambient_below_absolute_zero_is_design_ambient() {
+    let (e, line) = fails("ambient = \"21 C\"", "ambient = \"-500 C\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.column, 11);
+    assert_eq!(e.field, "design.ambient");
+    assert_eq!(e.value.as_deref(), Some("\"-500 C\""));
+    has(
+        &e,
+        &[
+            "-226.85 K is out of range",
+            "a temperature",
+            "above absolute zero",
+        ],
+    );
+    // parse_design alone says the same
+    let (src, _) = edited("ambient = \"21 C\"", "ambient = \"-500 C\"");
+    assert_eq!(caskdrop::deck::parse_design(&src, FILE).unwrap_err(), e);
+}
+
+#[test]
+fn design_temperature_below_absolute_zero() {
+    let (e, line) = fails(
+        "temperatures = [\"-29 C\", \"21 C\", \"38 C\"]",
+        "temperatures = [\"-29 C\", \"-300 C\", \"38 C\"]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.temperatures[1]");
+    assert_eq!(e.value.as_deref(), Some("\"-300 C\""));
+    has(&e, &["above absolute zero"]);
+}
+
+#[test]
+fn design_empty_temperature_list() {
+    let (e, line) = fails(
+        "temperatures = [\"-29 C\", \"21 C\", \"38 C\"]",
+        "temperatures = []",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.temperatures");
+    has(&e, &["the list is empty", "\"-29 C\""]);
+}
+
+#[test]
+fn design_negative_factor_points_at_its_element() {
+    let (e, line) = fails(
+        "crush_factors = [0.9, 1.0, 1.1]",
+        "crush_factors = [0.9, -1.0, 1.1]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.crush_factors[1]");
+    assert_eq!(e.value.as_deref(), Some("-1"));
+    has(&e, &["a positive factor", "(0, 100)"]);
+}
+
+#[test]
+fn design_factors_of_the_wrong_type() {
+    let (e, line) = fails("crush_factors = [0.9, 1.0, 1.1]", "crush_factors = \"0.9\"");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.crush_factors");
+    has(&e, &["invalid type"]);
+}
+
+#[test]
+fn design_unknown_key() {
+    let (e, line) = fails(
+        "zones = \"together\"  ",
+        "zones = \"together\"\nweight = 3\n#",
+    );
+    assert_eq!(e.line, line + 1);
+    assert_eq!(e.field, "design.weight");
+    has(&e, &["unknown field `weight`", "`weight_factors`"]);
+}
+
+#[test]
+fn design_zone_factors_of_the_wrong_length() {
+    let (e, line) = fails(
+        "ambient = \"21 C\"",
+        "ambient = \"21 C\"\n[design.zone_factors]\nE = [1.0, 1.1]",
+    );
+    assert_eq!(e.line, line + 2);
+    assert_eq!(e.field, "design.zone_factors.E");
+    has(
+        &e,
+        &[
+            "2 factors, but crush_factors has 3",
+            "zones = \"independent\"",
+        ],
+    );
+}
+
+#[test]
+fn design_zone_factors_of_a_zone_the_package_does_not_have() {
+    let (e, line) = fails(
+        "ambient = \"21 C\"",
+        "ambient = \"21 C\"\n[design.zone_factors]\nX = [0.9, 1.0, 1.1]",
+    );
+    assert_eq!(e.line, line + 2);
+    assert_eq!(e.field, "design.zone_factors.X");
+    has(&e, &["no such zone", "E, K, S"]);
+}
+
+#[test]
+fn design_monte_carlo_factor_that_can_be_negative() {
+    let (e, line) = fails(
+        "crush = { dist = \"normal\", mean = 1.0, sd = 0.05, min = 0.9, max = 1.1 }",
+        "crush = { dist = \"normal\", mean = 1.0, sd = 0.05, min = -0.9, max = 1.1 }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.monte_carlo.crush.min");
+    assert_eq!(e.value.as_deref(), Some("-0.9"));
+    has(&e, &["as low as -0.9", "must stay positive"]);
+}
+
+#[test]
+fn design_monte_carlo_nan() {
+    let (e, line) = fails(
+        "crush = { dist = \"normal\", mean = 1.0, sd = 0.05, min = 0.9, max = 1.1 }",
+        "crush = { dist = \"normal\", mean = 1.0, sd = nan, min = 0.9, max = 1.1 }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.monte_carlo.crush.sd");
+    has(&e, &["not a finite number", "a plain number"]);
+}
+
+#[test]
+fn design_monte_carlo_angle_beyond_90_deg() {
+    let (e, line) = fails(
+        "theta = { dist = \"uniform\", min = \"0 deg\", max = \"90 deg\" }",
+        "theta = { dist = \"uniform\", min = \"0 deg\", max = \"95 deg\" }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.monte_carlo.theta.max");
+    assert_eq!(e.value.as_deref(), Some("\"95 deg\""));
+    has(&e, &["as high as 95 deg", "within [0, 90] deg"]);
+}
+
+#[test]
+fn design_monte_carlo_angle_without_unit() {
+    let (e, line) = fails(
+        "theta = { dist = \"uniform\", min = \"0 deg\", max = \"90 deg\" }",
+        "theta = { dist = \"uniform\", min = \"0 deg\", max = 90 }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.monte_carlo.theta.max");
+    assert_eq!(e.value.as_deref(), Some("90"));
+    has(&e, &["expected an angle", "found an integer"]);
+}
+
+#[test]
+fn design_monte_carlo_min_above_mean() {
+    let (e, line) = fails(
+        "crush = { dist = \"normal\", mean = 1.0, sd = 0.05, min = 0.9, max = 1.1 }",
+        "crush = { dist = \"normal\", mean = 1.0, sd = 0.05, min = 1.05, max = 1.1 }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "design.monte_carlo.crush.min");
+    has(&e, &["min <= mean <= max"]);
+}
