@@ -1,8 +1,10 @@
 //! Bad inputs of validate and calibrate end in the named errors.
 
 use caskdrop::dynamics::Model;
+use caskdrop::material::PressureLaw;
 use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
 use caskdrop::validation::lm::LmOptions;
+use caskdrop::validation::params::resolve;
 use caskdrop::validation::report::validate;
 use caskdrop::validation::tests_file::{Readings, TestsFile, TABLE1_JSON};
 use caskdrop::validation::ValidationError;
@@ -179,4 +181,117 @@ fn a_parameter_on_its_bound_is_an_error() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// The example deck with elastic strain 0.95 and lock-up strain 0.97: valid (0 < eps_e < eps_L
+/// < 1), but [eps_e + 0.05, 0.98] = [1.0, 0.98] is empty; the calibration's clamp used to panic
+/// with `min > max`.
+fn late_lockup_deck() -> caskdrop::package::Package {
+    let src = caskdrop::deck::HISTAR100_TOML
+        .replace("elastic_strain = 0.02 ", "elastic_strain = 0.95 ")
+        .replace("lockup_strain = 0.65 ", "lockup_strain = 0.97 ");
+    caskdrop::deck::parse_deck(&src, "late.toml", None).unwrap()
+}
+
+#[test]
+fn lockup_strain_bounds_follow_the_material() {
+    let p = late_lockup_deck();
+    for name in [
+        "lockup_strain",
+        "al5052.lockup_strain",
+        "zone.E.lockup_strain",
+    ] {
+        let q = resolve(&p, name).unwrap();
+        // above eps_e, below 1, and the deck's own 0.97 strictly inside
+        assert!((q.lower - 0.96).abs() < 1e-12, "{name}: {q:?}");
+        assert!((q.upper - 0.985).abs() < 1e-12, "{name}: {q:?}");
+    }
+    // the example's own material keeps the documented [eps_e + 0.05, 0.98]
+    let q = resolve(&caskdrop::deck::builtin_example().unwrap(), "lockup_strain").unwrap();
+    assert!((q.lower - 0.07).abs() < 1e-12 && q.upper == 0.98, "{q:?}");
+}
+
+#[test]
+fn calibrating_a_late_lockup_strain_does_not_panic() {
+    let p = late_lockup_deck();
+    let t = TestsFile::builtin().unwrap();
+    let spec = CalibrationSpec {
+        fit: vec!["lockup_strain".into()],
+        cases: vec!["A".into()],
+        starts: vec![1.0, 1.25],
+        scatter: 1,
+        lm: LmOptions {
+            max_iter: 1,
+            ..LmOptions::default()
+        },
+        ..CalibrationSpec::default()
+    };
+    let rep = calibrate(&p, &t, &spec).unwrap();
+    let f = &rep.params[0];
+    assert!(f.value >= 0.96 && f.value <= 0.985, "{f:?}");
+    assert_eq!(f.bounds, (0.96, 0.985));
+}
+
+#[test]
+fn a_law_with_no_room_for_the_lockup_strain_is_a_clear_error() {
+    // not a deck (the reader refuses it), a package changed in code
+    let mut p = caskdrop::deck::builtin_example().unwrap();
+    p.materials[0].law = PressureLaw::Analytic {
+        elastic_strain: 0.97,
+        lockup_strain: 0.95,
+        lockup_stiffness: 20.0,
+    };
+    match resolve(&p, "al5052.lockup_strain") {
+        Err(ValidationError::BadParameter { name, reason }) => {
+            assert_eq!(name, "al5052.lockup_strain");
+            assert!(
+                reason.contains("material al5052")
+                    && reason.contains("0 < elastic_strain < lockup_strain < 1"),
+                "{reason}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn all_zero_weights_are_an_error_not_a_converged_fit() {
+    let p = caskdrop::deck::builtin_example().unwrap();
+    let t = TestsFile::builtin().unwrap();
+    let zero = Weights {
+        decel: 0.0,
+        crush: 0.0,
+        duration: 0.0,
+    };
+    let spec = CalibrationSpec {
+        fit: vec!["zone.E".into()],
+        weights: zero,
+        ..CalibrationSpec::default()
+    };
+    let e = calibrate(&p, &t, &spec).unwrap_err();
+    match &e {
+        ValidationError::BadWeights { weights, reason } => {
+            assert_eq!(*weights, zero);
+            assert!(reason.contains("every weight is 0"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // the library names no command-line flag
+    assert!(!e.to_string().contains("--"), "{e}");
+    assert_eq!(Weights::parse("decel=0,crush=0,duration=0").unwrap_err(), e);
+    // a negative or non-finite weight set in code
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let w = Weights {
+            crush: bad,
+            ..Weights::default()
+        };
+        match w.validate() {
+            Err(ValidationError::BadWeights { reason, .. }) => {
+                assert!(reason.contains("crush weight"), "{reason}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // one weight above 0 is enough
+    assert!(Weights::parse("decel=0,crush=0,duration=1").is_ok());
 }

@@ -49,7 +49,8 @@ impl Default for Weights {
 }
 
 impl Weights {
-    /// Parse `decel=1,crush=1,duration=0.5` (any subset; the rest keep their defaults).
+    /// Parse `decel=1,crush=1,duration=0.5` (any subset; the rest keep their defaults), then
+    /// [`Weights::validate`].
     pub fn parse(text: &str) -> Result<Weights, ValidationError> {
         let mut w = Weights::default();
         for part in text.split(',').filter(|s| !s.trim().is_empty()) {
@@ -70,7 +71,31 @@ impl Weights {
                 _ => return Err(bad()),
             }
         }
+        w.validate()?;
         Ok(w)
+    }
+
+    /// Every weight finite and >= 0, and at least one above 0: with all three at 0 the cost is 0
+    /// for any parameters, and a fit would "converge" on nothing.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        let all = [
+            ("decel", self.decel),
+            ("crush", self.crush),
+            ("duration", self.duration),
+        ];
+        if let Some((name, _)) = all.iter().find(|(_, w)| !(w.is_finite() && *w >= 0.0)) {
+            return Err(ValidationError::BadWeights {
+                weights: *self,
+                reason: format!("the {name} weight must be a finite number >= 0"),
+            });
+        }
+        if all.iter().all(|(_, w)| *w == 0.0) {
+            return Err(ValidationError::BadWeights {
+                weights: *self,
+                reason: "every weight is 0, so the cost is 0 whatever the parameters and there is nothing to fit; give at least one quantity a weight above 0 (the defaults are decel 1, crush 1, duration 0.5)".into(),
+            });
+        }
+        Ok(())
     }
 
     /// The weight of quantity `q`.
@@ -545,6 +570,14 @@ pub fn calibrate(
     tests: &TestsFile,
     spec: &CalibrationSpec,
 ) -> Result<CalibrationReport, ValidationError> {
+    spec.weights.validate()?;
+    if let Some(m) = spec.starts.iter().find(|m| !(m.is_finite() && **m > 0.0)) {
+        return Err(ValidationError::BadOption {
+            option: "starts",
+            value: m.to_string(),
+            expected: "starting factors on the deck values must be finite and above 0".into(),
+        });
+    }
     let (params, ties) = resolve_all(full, spec)?;
     let ids: Vec<String> = if spec.cases.is_empty() {
         TABLE1_IDS.iter().map(|s| s.to_string()).collect()

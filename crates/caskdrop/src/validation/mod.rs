@@ -126,6 +126,16 @@ pub enum ValidationError {
         /// display unit
         unit: String,
     },
+    /// The quantity weights of a calibration leave nothing to fit: all zero (every set of
+    /// parameters then costs 0, and the first start "converges" wherever it is), or a weight that
+    /// is negative or not finite.
+    #[error("calibration weights decel {}, crush {}, duration {}: {reason}", .weights.decel, .weights.crush, .weights.duration)]
+    BadWeights {
+        /// the weights given
+        weights: calibrate::Weights,
+        /// what is wrong and what is expected
+        reason: String,
+    },
     /// The deck text could not be edited.
     #[error("cannot edit the deck: {0}")]
     DeckEdit(String),

@@ -192,6 +192,48 @@ fn own_material(p: &mut Package, mi: usize, zone: &str) -> usize {
     p.materials.len() - 1
 }
 
+/// The bounds of a lock-up strain fit for a law with elastic strain `eps_e` whose own lock-up
+/// strain is `eps_l`: [eps_e + 0.05, 0.98], widened to keep the deck's own value strictly inside
+/// (lower at most midway between eps_e and eps_L, upper at least midway between eps_L and 1), so
+/// that the bounds are never empty and always above eps_e and below 1 for a valid law
+/// (0 < eps_e < eps_L < 1, as the deck reader checks). An invalid law is an error.
+fn lockup_bounds(
+    name: &str,
+    what: &str,
+    eps_e: f64,
+    eps_l: f64,
+) -> Result<(f64, f64), ValidationError> {
+    if !(eps_e > 0.0 && eps_e < eps_l && eps_l < 1.0) {
+        return Err(ValidationError::BadParameter {
+            name: name.into(),
+            reason: format!(
+                "{what}: elastic strain {eps_e} and lock-up strain {eps_l} do not make a pressure law; expected 0 < elastic_strain < lockup_strain < 1"
+            ),
+        });
+    }
+    Ok((
+        (eps_e + 0.05).min(0.5 * (eps_e + eps_l)),
+        0.98f64.max(0.5 * (eps_l + 1.0)),
+    ))
+}
+
+/// A parameter whose bounds leave room to fit it (the fit works in ln p, so both positive and
+/// finite, lower below upper); otherwise an error naming the bounds.
+fn checked(p: Param) -> Result<Param, ValidationError> {
+    if p.lower > 0.0 && p.lower < p.upper && p.upper.is_finite() {
+        return Ok(p);
+    }
+    let (u, k) = p.unit();
+    Err(ValidationError::BadParameter {
+        reason: format!(
+            "its bounds [{}, {}] {u} leave nothing to fit; expected 0 < lower < upper",
+            p.lower / k,
+            p.upper / k
+        ),
+        name: p.name,
+    })
+}
+
 /// The material parameter keys.
 const KEYS: [&str; 4] = [
     "dynamic.a",
@@ -240,12 +282,19 @@ fn base_materials(p: &Package) -> usize {
 /// * `MATERIAL.dynamic.a`, `MATERIAL.dynamic.b` (or `dynamic.a`, `dynamic.b` with one material):
 ///   z = a + b v (paper section 6), bounds a in [0.2, 5], b in [1e-5, 1] s/m;
 /// * `MATERIAL.lockup_strain` (or `lockup_strain`): eps_L of the pressure law (section 3), bounds
-///   [eps_e + 0.05, 0.98];
+///   [eps_e + 0.05, 0.98] of the material's own eps_e, widened to keep its own eps_L strictly
+///   inside (see `lockup_bounds`);
 /// * `zone.NAME.lockup_strain`: eps_L of that zone alone (its own copy `MATERIAL@NAME` of its
-///   material), bounds [eps_e + 0.05, 0.98];
+///   material), the same bounds for the zone's material;
 /// * `MATERIAL.lockup_stiffness` (or `lockup_stiffness`): k of the lock-up rise
 ///   p = p_c [1 + k ((eps - eps_L) / (1 - eps_L))^2], bounds [0.5, 500].
+///
+/// A parameter whose bounds are empty for this deck is an error ([`ValidationError::BadParameter`]).
 pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
+    resolve_unchecked(p, name).and_then(checked)
+}
+
+fn resolve_unchecked(p: &Package, name: &str) -> Result<Param, ValidationError> {
     let unknown = || ValidationError::UnknownParameter {
         name: name.to_string(),
         hint: format!("known parameters: {}", known_names(p).join(", ")),
@@ -258,12 +307,24 @@ pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
         let z = zones.iter().find(|z| z.name == zn).ok_or_else(unknown)?;
         let m = &p.materials[z.material];
         return match m.law {
-            PressureLaw::Analytic { elastic_strain, .. } => Ok(Param {
-                name: format!("zone.{zn}.lockup_strain"),
-                target: Target::ZoneLockupStrain(zn.to_string()),
-                lower: elastic_strain + 0.05,
-                upper: 0.98,
-            }),
+            PressureLaw::Analytic {
+                elastic_strain,
+                lockup_strain,
+                ..
+            } => {
+                let (lower, upper) = lockup_bounds(
+                    name,
+                    &format!("zone {zn}, material {}", m.name),
+                    elastic_strain,
+                    lockup_strain,
+                )?;
+                Ok(Param {
+                    name: format!("zone.{zn}.lockup_strain"),
+                    target: Target::ZoneLockupStrain(zn.to_string()),
+                    lower,
+                    upper,
+                })
+            }
             PressureLaw::Table { .. } => Err(ValidationError::BadParameter {
                 name: name.into(),
                 reason: format!(
@@ -360,12 +421,24 @@ pub fn resolve(p: &Package, name: &str) -> Result<Param, ValidationError> {
             }
         },
         _ => match p.materials[mat].law {
-            PressureLaw::Analytic { elastic_strain, .. } => Param {
-                name: format!("{mname}.lockup_strain"),
-                target: Target::LockupStrain(mat),
-                lower: elastic_strain + 0.05,
-                upper: 0.98,
-            },
+            PressureLaw::Analytic {
+                elastic_strain,
+                lockup_strain,
+                ..
+            } => {
+                let (lower, upper) = lockup_bounds(
+                    name,
+                    &format!("material {mname}"),
+                    elastic_strain,
+                    lockup_strain,
+                )?;
+                Param {
+                    name: format!("{mname}.lockup_strain"),
+                    target: Target::LockupStrain(mat),
+                    lower,
+                    upper,
+                }
+            }
             PressureLaw::Table { .. } => {
                 return Err(bad("its pressure law is a coupon table, not analytic"))
             }
