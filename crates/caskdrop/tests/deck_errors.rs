@@ -1400,3 +1400,33 @@ fn design_monte_carlo_min_above_mean() {
     assert_eq!(e.field, "design.monte_carlo.crush.min");
     has(&e, &["min <= mean <= max"]);
 }
+
+// ---------------------------------------------------------------- strains that do not make a law
+
+#[test]
+fn elastic_strain_equal_to_lockup() {
+    let (e, line) = fails("elastic_strain = 0.02", "elastic_strain = 0.65");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materials.al5052.elastic_strain");
+    assert_eq!(e.value.as_deref(), Some("0.65"));
+    has(&e, &["below the lock-up strain", "(0, 0.65)"]);
+}
+
+#[test]
+fn late_but_consistent_strains_are_accepted() {
+    let (src, _) = edited("elastic_strain = 0.02", "elastic_strain = 0.95");
+    let src = src.replacen("lockup_strain = 0.65", "lockup_strain = 0.97", 1);
+    parse_deck(&src, FILE, None).unwrap();
+}
+
+#[test]
+fn zone_lockup_strain_below_its_materials_elastic_strain() {
+    let (e, line) = fails(
+        "cells = \"axial\"",
+        "cells = \"axial\"\nlockup_strain = 0.01",
+    );
+    assert_eq!(e.line, line + 1);
+    assert_eq!(e.field, "limiters.top.zones[0].lockup_strain");
+    assert_eq!(e.value.as_deref(), Some("0.01"));
+    has(&e, &["above its material's elastic_strain", "(0.02, 1)"]);
+}
