@@ -506,13 +506,6 @@ pub fn parse_deck(src: &str, file: &str, dir: Option<&Path>) -> Result<Package, 
     Ok(package)
 }
 
-/// Whether `k` is a TOML key as written left of `=` (bare or dotted, maybe quoted).
-fn is_key(k: &str) -> bool {
-    !k.is_empty()
-        && k.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-. \"'".contains(c))
-}
-
 /// What a required field holds, for "missing field" errors.
 fn missing_hint(name: &str) -> String {
     let q = match name {
@@ -538,6 +531,124 @@ fn missing_hint(name: &str) -> String {
         (None, "limiters") => "; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")".into(),
         _ => String::new(),
     }
+}
+
+/// Where offset `off` lies among the values that follow a table header (scanning from `start`,
+/// the start of the line after the header): the key (at the top level), then for each enclosing
+/// array the element's index and for each enclosing inline table the key whose value it is in,
+/// as a dotted path such as `regions[1].s_min` or `backbone[2]`. Multi-line arrays, strings
+/// (including multi-line ones) and comments are followed, so an error on a continuation line is
+/// placed in its element. At a key position (before `key =`) the key itself is not included.
+fn value_path(src: &str, start: usize, off: usize) -> String {
+    enum Frame {
+        Array(usize),
+        Inline(Option<String>),
+    }
+    let b = src.as_bytes();
+    let end = off.min(b.len());
+    let mut i = start.min(end);
+    let mut top: Option<String> = None;
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut expect_key = true;
+    // the end of the string starting at `i` (a quote)
+    let skip_string = |i: usize| -> usize {
+        let q = b[i];
+        let triple = b.get(i..i + 3).is_some_and(|t| t.iter().all(|&c| c == q));
+        let mut j = if triple { i + 3 } else { i + 1 };
+        while j < b.len() {
+            if q == b'"' && b[j] == b'\\' {
+                j += 2;
+                continue;
+            }
+            if b[j] == q && (!triple || b.get(j..j + 3).is_some_and(|t| t.iter().all(|&c| c == q)))
+            {
+                return j + if triple { 3 } else { 1 };
+            }
+            if !triple && b[j] == b'\n' {
+                return j;
+            }
+            j += 1;
+        }
+        j
+    };
+    while i < end {
+        let c = b[i];
+        if expect_key && (c.is_ascii_alphanumeric() || b"_-\"'".contains(&c)) {
+            // a key up to `=` (quoted parts may hold anything but their quote)
+            let mut j = i;
+            while j < b.len() && b[j] != b'=' && b[j] != b'\n' {
+                j = if b[j] == b'"' || b[j] == b'\'' {
+                    skip_string(j)
+                } else {
+                    j + 1
+                };
+            }
+            if j >= end || b.get(j) != Some(&b'=') {
+                break;
+            }
+            let key: String = src[i..j]
+                .split('.')
+                .map(|p| p.trim().trim_matches('"').trim_matches('\''))
+                .collect::<Vec<_>>()
+                .join(".");
+            match stack.last_mut() {
+                Some(Frame::Inline(k)) => *k = Some(key),
+                _ => top = Some(key),
+            }
+            expect_key = false;
+            i = j + 1;
+            continue;
+        }
+        match c {
+            b'#' => {
+                while i < end && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'"' | b'\'' => {
+                i = skip_string(i);
+                continue;
+            }
+            b'\n' if stack.is_empty() => {
+                top = None;
+                expect_key = true;
+            }
+            b'[' => stack.push(Frame::Array(0)),
+            b'{' => {
+                stack.push(Frame::Inline(None));
+                expect_key = true;
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Array(n)) => *n += 1,
+                Some(Frame::Inline(k)) => {
+                    *k = None;
+                    expect_key = true;
+                }
+                None => {}
+            },
+            b']' | b'}' => {
+                stack.pop();
+                expect_key = matches!(stack.last(), Some(Frame::Inline(None)));
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    let mut path = top.unwrap_or_default();
+    for f in &stack {
+        match f {
+            Frame::Array(n) => path.push_str(&format!("[{n}]")),
+            Frame::Inline(Some(k)) => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(k);
+            }
+            Frame::Inline(None) => {}
+        }
+    }
+    path
 }
 
 /// A TOML syntax or structure error, located, with the dotted field it concerns when that can
@@ -579,10 +690,15 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || "_-. \"".contains(c))
     };
-    let header = src[..line_end]
-        .lines()
-        .map(uncomment)
-        .rfind(|l| is_header(l))
+    // the header and where the line after it starts
+    let (header, body_start) = src[..line_end]
+        .split_inclusive('\n')
+        .scan(0, |at, l| {
+            *at += l.len();
+            Some((uncomment(l), *at))
+        })
+        .filter(|(l, _)| is_header(l))
+        .last()
         .unwrap_or_default();
     let mut table = header
         .trim_start_matches('[')
@@ -598,12 +714,12 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
     }
     let line = &src[line_start..line_end];
     let on_header = is_header(&uncomment(line));
-    // `key = value` on the error's line, and whether the error lies inside the value
-    let (key, in_value) = match line.split_once('=') {
-        Some((k, _)) if is_key(k.trim()) => {
-            (Some(k.trim().to_string()), off > line_start + k.len())
-        }
-        _ => (None, false),
+    // where in the table's values the error is: the key, then indices of arrays and keys of
+    // inline tables, also over the lines of a multi-line array
+    let path = if on_header {
+        String::new()
+    } else {
+        value_path(src, body_start.min(off), off)
     };
     let quoted = |prefix: &str| {
         msg.strip_prefix(prefix)
@@ -620,17 +736,18 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
             .collect::<Vec<_>>()
             .join(".")
     };
-    let k = key.as_deref().unwrap_or("");
-    let field = if on_header && unknown.is_some() {
-        table.clone()
-    } else if let Some(m) = missing.as_ref().or(unknown.as_ref()) {
-        if in_value {
-            join(&[&table, k, m])
-        } else {
-            join(&[&table, m])
+    let field = match (&unknown, &missing) {
+        // a misspelt header: the header's path up to the unknown part ([materialz.x] -> materialz)
+        (Some(m), _) if on_header => {
+            let parts: Vec<&str> = table.split('.').collect();
+            let n = parts
+                .iter()
+                .position(|p| p.trim().trim_matches('"') == m)
+                .map_or(parts.len(), |i| i + 1);
+            parts[..n].join(".")
         }
-    } else {
-        join(&[&table, k])
+        (Some(m), _) | (None, Some(m)) => join(&[&table, &path, m]),
+        (None, None) => join(&[&table, &path]),
     };
     let field = if field.is_empty() {
         "deck".to_string()

@@ -1430,3 +1430,59 @@ fn zone_lockup_strain_below_its_materials_elastic_strain() {
     assert_eq!(e.value.as_deref(), Some("0.01"));
     has(&e, &["above its material's elastic_strain", "(0.02, 1)"]);
 }
+
+// ---------------------------------------------------------------- TOML errors on continuation lines
+
+#[test]
+fn unknown_key_in_a_region_on_a_continuation_line() {
+    let (e, line) = fails(
+        "{ s_min = \"115.870 in\", s_max = \"122.851 in\", r_min",
+        "{ s_mim = \"115.870 in\", s_max = \"122.851 in\", r_min",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[0].regions[1].s_mim");
+    has(&e, &["unknown field `s_mim`", "`s_min`"]);
+}
+
+#[test]
+fn bare_number_in_a_region_on_a_continuation_line() {
+    let (e, line) = fails(
+        "{ s_min = \"115.870 in\", s_max = \"122.851 in\", r_min",
+        "{ s_min = 115.870, s_max = \"122.851 in\", r_min",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[0].regions[1].s_min");
+    assert_eq!(e.value.as_deref(), Some("115.870"));
+    has(&e, &["expected a string", "with its unit"]);
+}
+
+#[test]
+fn a_backbone_part_that_is_not_a_list() {
+    let (e, line) = fails(
+        "[[\"101.5625 in\", \"44.0 in\"], [\"115.870 in\", \"44.0 in\"]],\n]",
+        "[[\"101.5625 in\", \"44.0 in\"], [\"115.870 in\", \"44.0 in\"]], 5,\n]",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.backbone[2]");
+    assert_eq!(e.value.as_deref(), Some("5"));
+    has(&e, &["invalid type"]);
+}
+
+#[test]
+fn misspelt_top_level_table_in_a_header() {
+    let (e, line) = fails("[materials.al5052]", "[materialz.al5052]");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "materialz");
+    has(&e, &["unknown field `materialz`", "`materials`"]);
+}
+
+#[test]
+fn a_string_with_brackets_and_a_comment_do_not_confuse_the_locator() {
+    let (e, line) = fails(
+        "crush_strength = \"2500 psi\"        # not published: starting value\nregions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "crush_strength = \"2500 psi\"        # [not, published {\nregions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" },\n  { r_max = \"1 in\", s_max = \"[x, {y\", colour = 1 }]",
+    );
+    assert_eq!(e.line, line + 2);
+    assert_eq!(e.field, "limiters.top.zones[1].regions[1].colour");
+    has(&e, &["unknown field `colour`"]);
+}
