@@ -942,6 +942,8 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             ("backbone", b.backbone.is_some()),
             ("zones", b.zones.is_some()),
             ("attachment", b.attachment.is_some()),
+            ("fd_curve", b.fd_curve.is_some()),
+            ("fd_material", b.fd_material.is_some()),
         ];
         let given: Vec<&str> = others.iter().filter(|(_, g)| *g).map(|(n, _)| *n).collect();
         if !given.is_empty() {
@@ -1695,6 +1697,14 @@ fn limiter(
         }),
         None => None,
     };
+    if let (Some(m), None) = (&r.fd_material, &r.fd_curve) {
+        return Err(ctx.err(
+            m.span().start,
+            &f("fd_material"),
+            Some(format!("\"{}\"", m.get_ref())),
+            "fd_material names the dynamic multiplier of a user F-d curve, but the limiter has no fd_curve; give fd_curve = \"FILE.csv\" or remove fd_material",
+        ));
+    }
     let tabulated = match &r.fd_curve {
         Some(c) => Some(fd_curve(
             ctx,
@@ -1933,7 +1943,11 @@ fn zones(
                     z.material.span().start,
                     &f("material"),
                     Some(format!("\"{}\"", z.material.get_ref())),
-                    format!("no such material; expected one of: {}", names.join(", ")),
+                    if names.is_empty() {
+                        "no such material: the deck has no [materials.NAME] table; expected the name of one".to_string()
+                    } else {
+                        format!("no such material; expected one of: {}", names.join(", "))
+                    },
                 )
             })?;
         let cells = match z.cells.get_ref().as_str() {

@@ -1486,3 +1486,26 @@ fn a_string_with_brackets_and_a_comment_do_not_confuse_the_locator() {
     assert_eq!(e.field, "limiters.top.zones[1].regions[1].colour");
     has(&e, &["unknown field `colour`"]);
 }
+
+#[test]
+fn same_as_with_an_fd_curve() {
+    let (e, line) = fails(
+        "same_as = \"top\"",
+        "same_as = \"top\"\nfd_curve = \"fd.csv\"",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.bottom.same_as");
+    has(&e, &["also gives fd_curve"]);
+}
+
+#[test]
+fn fd_material_without_an_fd_curve() {
+    let (e, line) = fails(
+        "centroid = \"113 in\"",
+        "centroid = \"113 in\"\nfd_material = \"al5052\"",
+    );
+    assert_eq!(e.line, line + 1);
+    assert_eq!(e.field, "limiters.top.fd_material");
+    assert_eq!(e.value.as_deref(), Some("\"al5052\""));
+    has(&e, &["no fd_curve", "fd_curve = \"FILE.csv\""]);
+}
