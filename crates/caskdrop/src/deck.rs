@@ -123,7 +123,7 @@ struct RawDynamic {
     a: Option<F>,
     b: Option<S>,
     constant: Option<F>,
-    table: Option<Vec<Row>>,
+    table: Option<Spanned<Vec<Row>>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -166,8 +166,14 @@ struct RawZone {
     crush_strength: S,
     lockup_strain: Option<F>,
     rest: Option<Spanned<bool>>,
-    #[serde(default)]
-    regions: Vec<Spanned<RawRegion>>,
+    regions: Option<Spanned<Vec<Spanned<RawRegion>>>>,
+}
+
+impl RawZone {
+    /// The regions as written (none when the key is absent).
+    fn regions(&self) -> &[Spanned<RawRegion>] {
+        self.regions.as_ref().map_or(&[], |r| r.get_ref())
+    }
 }
 
 #[derive(Debug, Deserialize, Clone)]
@@ -754,7 +760,26 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
     } else {
         field
     };
-    let hint = if msg.starts_with("invalid type") && msg.contains("expected a string") {
+    // the fields whose strings are names or words, not quantities with a unit
+    let plain = [
+        ("name", "\"E\""),
+        ("same_as", "\"top\""),
+        ("coupon", "\"coupon.csv\""),
+        ("fd_curve", "\"fd.csv\""),
+        ("fd_material", "\"al5052\""),
+        ("material", "\"al5052\""),
+        ("cells", "\"axial\""),
+        ("dist", "\"normal\""),
+        ("zones", "\"together\""),
+    ];
+    let last = field.rsplit('.').next().unwrap_or("");
+    let word = plain.iter().find(|(k, _)| *k == last);
+    let hint = if let (true, Some((k, eg))) = (
+        msg.starts_with("invalid type") && msg.contains("expected a string"),
+        word,
+    ) {
+        format!("; expected a string in quotes, e.g. {k} = {eg}")
+    } else if msg.starts_with("invalid type") && msg.contains("expected a string") {
         "; a dimensioned value is a string with its unit, e.g. \"9 m\", \"2500 psi\"".to_string()
     } else if msg.starts_with("invalid type") && msg.contains("expected f64") {
         "; expected a plain number without quotes or unit, e.g. 0.65".to_string()
@@ -1342,7 +1367,7 @@ fn material(
         (None, None, Some(t)) => {
             let mut vs = Vec::new();
             let mut zs = Vec::new();
-            for (i, row) in t.iter().enumerate() {
+            for (i, row) in t.get_ref().iter().enumerate() {
                 let fi = |k: usize| at(&format!("dynamic.table[{i}][{k}]"));
                 let (v, z) = ctx.two(row, &at(&format!("dynamic.table[{i}]")), "a row [velocity, z], e.g. [\"15 m/s\", 1.2]")?;
                 let (v, z) = (ctx.string(v, Quantity::Velocity, &fi(0))?, ctx.number(z, &fi(1), "a dynamic multiplier z")?);
@@ -1362,7 +1387,7 @@ fn material(
                 zs.push(zz);
             }
             if vs.is_empty() {
-                return Err(ctx.err(r.dynamic.span().start, &at("dynamic.table"), None, "the table is empty"));
+                return Err(ctx.err(t.span().start, &at("dynamic.table"), None, "the table is empty; expected rows [velocity, z], e.g. table = [[\"0 m/s\", 1.0], [\"15 m/s\", 1.2]]"));
             }
             DynamicLaw::Table(vs.into_iter().zip(zs).collect())
         }
@@ -1988,7 +2013,7 @@ fn zones(
             ));
         }
         let mut regions = Vec::new();
-        for (j, g) in z.regions.iter().enumerate() {
+        for (j, g) in z.regions().iter().enumerate() {
             let gr = g.get_ref();
             let b = |v: &Option<S>, n: &str, default: f64| -> Result<f64, DeckError> {
                 match v {
@@ -2071,9 +2096,14 @@ fn zones(
         };
         let rest = z.rest.as_ref().is_some_and(|r| *r.get_ref());
         if !rest && regions.is_empty() {
-            return Err(ctx.err(zs.span().start, &f("regions"), None, "a zone needs regions, or rest = true for the zone that fills the remaining honeycomb"));
+            // at `regions = []` when written, else at the zone's header
+            let at = z
+                .regions
+                .as_ref()
+                .map_or(zs.span().start, |r| r.span().start);
+            return Err(ctx.err(at, &f("regions"), None, "a zone needs regions, or rest = true for the zone that fills the remaining honeycomb"));
         }
-        if let (true, Some(g)) = (rest, z.regions.first()) {
+        if let (true, Some(g)) = (rest, z.regions().first()) {
             return Err(ctx.err(
                 z.rest.as_ref().map_or(g.span().start, |r| r.span().start),
                 &f("rest"),
@@ -2131,7 +2161,7 @@ fn zones(
                     if a.overlap(b, &bounds) > 1e-12 * (s1 - s0) * bounds.r_max {
                         let here = raw[j]
                             .get_ref()
-                            .regions
+                            .regions()
                             .get(bi)
                             .map_or(raw[j].span().start, |g| g.span().start);
                         return Err(ctx.err(

@@ -1509,3 +1509,38 @@ fn fd_material_without_an_fd_curve() {
     assert_eq!(e.value.as_deref(), Some("\"al5052\""));
     has(&e, &["no fd_curve", "fd_curve = \"FILE.csv\""]);
 }
+
+#[test]
+fn explicit_empty_regions_are_reported_at_their_key() {
+    let (e, line) = fails(
+        "regions = [{ s_min = \"122.851 in\", r_min = \"27.148 in\" }]",
+        "regions = []",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.top.zones[1].regions");
+    has(&e, &["a zone needs regions", "rest = true"]);
+}
+
+#[test]
+fn empty_dynamic_table_is_reported_at_the_table() {
+    let (e, line) = fails(
+        "dynamic = { a = 1.0, b = \"0.01 s/m\" }",
+        "dynamic = { table = [] }",
+    );
+    assert_eq!(e.line, line);
+    assert_eq!(
+        e.column,
+        line_col("dynamic = {") + "dynamic = { table = ".len()
+    );
+    assert_eq!(e.field, "materials.al5052.dynamic.table");
+    has(&e, &["the table is empty", "[velocity, z]"]);
+}
+
+#[test]
+fn a_word_field_given_a_number_is_not_told_about_units() {
+    let (e, line) = fails("same_as = \"top\"", "same_as = 5");
+    assert_eq!(e.line, line);
+    assert_eq!(e.field, "limiters.bottom.same_as");
+    has(&e, &["expected a string in quotes, e.g. same_as = \"top\""]);
+    assert!(!e.message.contains("unit"), "{e}");
+}
