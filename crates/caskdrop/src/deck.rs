@@ -2520,7 +2520,7 @@ fn dist(
     // the key that holds the smallest and the largest draw
     let (lo_key, hi_key) = match d {
         Distribution::Fixed { .. } => ("value", "value"),
-        Distribution::Normal { sd, .. } if sd == 0.0 => ("mean", "mean"),
+        Distribution::Normal { sd: 0.0, .. } => ("mean", "mean"),
         _ => ("min", "max"),
     };
     match q {
