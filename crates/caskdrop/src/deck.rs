@@ -20,6 +20,13 @@ pub const HISTAR100_TOML: &str = include_str!("../../../examples/histar100.toml"
 /// Name under which the built-in example is reported.
 pub const HISTAR100_NAME: &str = "built-in example examples/histar100.toml";
 
+/// "a string", "an integer", ...: the type of a TOML value, with its article.
+fn a_type(v: &toml::Value) -> String {
+    let t = v.type_str();
+    let article = if t.starts_with(['a', 'i']) { "an" } else { "a" };
+    format!("{article} {t}")
+}
+
 /// An error in a deck, with its location.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}{at}: {field}{value_part}: {message}", at = if *line > 0 { format!(":{line}:{column}") } else { String::new() }, value_part = value.as_ref().map(|v| format!(" = {v}")).unwrap_or_default())]
@@ -42,6 +49,11 @@ pub struct DeckError {
 
 type S = Spanned<String>;
 type F = Spanned<f64>;
+/// A list written in the deck, each element as written (checked for its count and types by the
+/// reader, so that a point or a row with a third element is an error, not silently cut short).
+type Row = Spanned<Vec<Spanned<toml::Value>>>;
+/// A profile: a list of `[s, r]` points.
+type Profile = Spanned<Vec<Row>>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -51,7 +63,7 @@ struct RawDeck {
     overpack: Spanned<RawSolid>,
     materials: BTreeMap<String, Spanned<RawMaterial>>,
     limiters: RawLimiters,
-    /// read by [`parse_design`]
+    /// read by [`design_spec`] (after the rest, so that its errors come in file order)
     #[serde(default, rename = "design")]
     _design: Option<toml::Value>,
 }
@@ -89,7 +101,7 @@ struct RawAcceptance {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSolid {
-    profile: Spanned<Vec<[S; 2]>>,
+    profile: Profile,
 }
 
 #[derive(Debug, Deserialize)]
@@ -102,7 +114,7 @@ struct RawMaterial {
     transverse_ratio: F,
     dynamic: Spanned<RawDynamic>,
     #[serde(default)]
-    temperature: Vec<Spanned<(S, F)>>,
+    temperature: Vec<Row>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -111,14 +123,16 @@ struct RawDynamic {
     a: Option<F>,
     b: Option<S>,
     constant: Option<F>,
-    table: Option<Vec<Spanned<(S, F)>>>,
+    table: Option<Spanned<Vec<Row>>>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLimiters {
-    top: Spanned<RawLimiter>,
-    bottom: Spanned<RawLimiter>,
+    // optional here so that a missing one is reported as `limiters.bottom` (the TOML reader
+    // would locate it in the sibling table and name it `limiters.top.bottom`)
+    top: Option<Spanned<RawLimiter>>,
+    bottom: Option<Spanned<RawLimiter>>,
 }
 
 #[derive(Debug, Deserialize, Clone)]
@@ -128,8 +142,8 @@ struct RawLimiter {
     mass: Option<S>,
     centroid: Option<S>,
     unloading_stiffness: Option<S>,
-    envelope: Option<Spanned<Vec<[S; 2]>>>,
-    backbone: Option<Vec<Spanned<Vec<[S; 2]>>>>,
+    envelope: Option<Profile>,
+    backbone: Option<Vec<Profile>>,
     zones: Option<Vec<Spanned<RawZone>>>,
     fd_curve: Option<S>,
     fd_material: Option<S>,
@@ -152,8 +166,14 @@ struct RawZone {
     crush_strength: S,
     lockup_strain: Option<F>,
     rest: Option<Spanned<bool>>,
-    #[serde(default)]
-    regions: Vec<Spanned<RawRegion>>,
+    regions: Option<Spanned<Vec<Spanned<RawRegion>>>>,
+}
+
+impl RawZone {
+    /// The regions as written (none when the key is absent).
+    fn regions(&self) -> &[Spanned<RawRegion>] {
+        self.regions.as_ref().map_or(&[], |r| r.get_ref())
+    }
 }
 
 #[derive(Debug, Deserialize, Clone)]
@@ -163,6 +183,121 @@ struct RawRegion {
     s_max: Option<S>,
     r_min: Option<S>,
     r_max: Option<S>,
+}
+
+// ---------------------------------------------------------------- physically sensible ranges
+
+/// A range (SI) that a deck value must lie in, beyond its sign: values outside it are typing
+/// errors (a unit or an exponent gone wrong) or make derived quantities overflow. Each is stated
+/// and justified in docs/deck.md, "Ranges".
+struct Range {
+    /// lower bound (SI)
+    lo: f64,
+    /// whether the lower bound itself is allowed
+    lo_closed: bool,
+    /// upper bound (SI), included
+    hi: f64,
+    /// the range as shown, e.g. "from 0.1 kg to 2000 t"
+    text: &'static str,
+    /// why
+    why: &'static str,
+}
+
+/// The package mass M.
+const PACKAGE_MASS: Range = Range {
+    lo: 0.1,
+    lo_closed: true,
+    hi: 2.0e6,
+    text: "from 0.1 kg to 2000 t",
+    why: "a package, or a scale model of one, weighs more than 0.1 kg; the heaviest packages shipped, whole reactor pressure vessels, weigh about 1000 t",
+};
+/// The mass of one of `package.inertia_parts`.
+const PART_MASS: Range = Range {
+    lo: 0.0,
+    lo_closed: false,
+    hi: 2.0e6,
+    text: "above 0 and at most 2000 t",
+    why: "a part is not heavier than the heaviest package",
+};
+/// A position along the axis or a radius.
+const COORDINATE: Range = Range {
+    lo: -100.0,
+    lo_closed: true,
+    hi: 100.0,
+    text: "within 100 m of the datum, or of the axis",
+    why: "no transport package comes near 100 m: the largest are some 15 m long and 6 m across",
+};
+/// The smallest length and largest radius of a profile.
+const MIN_SIZE: f64 = 1e-3;
+/// The drop height h.
+const DROP_HEIGHT: Range = Range {
+    lo: 1e-3,
+    lo_closed: true,
+    hi: 1000.0,
+    text: "from 1 mm to 1 km",
+    why: "the regulatory drops are 0.3 m to 9 m, 10 CFR 71.71 and 71.73; 1 km gives 140 m/s, above any impact test",
+};
+/// The acceptance limit on the peak deceleration.
+const PEAK_G: Range = Range {
+    lo: G0,
+    lo_closed: false,
+    hi: 1e4 * G0,
+    text: "above 1 g and at most 10000 g",
+    why: "a limit at or below 1 g can never be met, as the target alone holds the package up with 1 g; limits are some 50 g to a few hundred g",
+};
+/// A zone's crush strength p_c.
+const CRUSH_STRENGTH: Range = Range {
+    lo: 1e3,
+    lo_closed: true,
+    hi: 1e9,
+    text: "from 1 kPa to 1 GPa",
+    why: "from below the softest crushable foams, some 10 kPa, to far above the strongest crush materials, dense honeycomb and wood at tens of MPa",
+};
+/// An attachment capacity or a force of a user F-d curve.
+const FORCE: Range = Range {
+    lo: 0.0,
+    lo_closed: true,
+    hi: 1e12,
+    text: "at most 1e12 N = 2.2e8 kip",
+    why: "the force that stops 2000 t at 50000 g",
+};
+/// A temperature (K).
+const TEMPERATURE: Range = Range {
+    lo: 0.0,
+    lo_closed: false,
+    hi: 2000.0,
+    text: "above absolute zero, 0 K = -273.15 C, and at most 2000 K",
+    why: "no limiter material is solid above 2000 K: steel melts near 1800 K",
+};
+/// A crush velocity of a dynamic multiplier table.
+const VELOCITY: Range = Range {
+    lo: 0.0,
+    lo_closed: true,
+    hi: 1000.0,
+    text: "from 0 to 1000 m/s",
+    why: "far above any impact speed: a 1 km drop gives 140 m/s",
+};
+/// The largest dynamic multiplier z; also the bound on z = a + b v at the impact speed.
+const Z_MAX: f64 = 100.0;
+
+/// `x` with 5 significant digits: plain between 0.001 and 1e6, else with an exponent.
+fn short(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e6) || !x.is_finite() {
+        return format!("{x:.4e}");
+    }
+    let digits = (4 - x.abs().log10().floor() as i64).max(0) as usize;
+    let t = format!("{x:.digits$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
+impl Range {
+    fn contains(&self, x: f64) -> bool {
+        x.is_finite() && (x > self.lo || (self.lo_closed && x == self.lo)) && x <= self.hi
+    }
 }
 
 // ---------------------------------------------------------------- context for errors
@@ -201,6 +336,62 @@ impl Ctx<'_> {
             message: message.into(),
         }
     }
+    /// The source text of `span` on one line, for the `= VALUE` part of an error.
+    fn text(&self, span: std::ops::Range<usize>) -> Option<String> {
+        self.src
+            .get(span)
+            .map(|t| t.split_whitespace().collect::<Vec<_>>().join(" "))
+            .filter(|t| !t.is_empty())
+    }
+    /// The two elements of a row or point that must have exactly two; `shape` says what it holds.
+    fn two<'r>(
+        &self,
+        row: &'r Row,
+        field: &str,
+        shape: &str,
+    ) -> Result<(&'r Spanned<toml::Value>, &'r Spanned<toml::Value>), DeckError> {
+        match row.get_ref().as_slice() {
+            [a, b] => Ok((a, b)),
+            els => Err(self.err(
+                row.span().start,
+                field,
+                self.text(row.span()),
+                format!("expected {shape}: exactly 2 elements, found {}", els.len()),
+            )),
+        }
+    }
+    /// An element that must be a string holding a quantity `q` with its unit.
+    fn string(&self, v: &Spanned<toml::Value>, q: Quantity, field: &str) -> Result<S, DeckError> {
+        match v.get_ref() {
+            toml::Value::String(t) => Ok(Spanned::new(v.span(), t.clone())),
+            other => Err(self.err(
+                v.span().start,
+                field,
+                self.text(v.span()),
+                format!(
+                    "expected a string with its unit, {}; found {} (a dimensioned value is a string with its unit, e.g. \"9 m\")",
+                    q.expected(),
+                    a_type(other)
+                ),
+            )),
+        }
+    }
+    /// An element that must be a plain number (float or integer).
+    fn number(&self, v: &Spanned<toml::Value>, field: &str, what: &str) -> Result<F, DeckError> {
+        match v.get_ref() {
+            toml::Value::Float(x) => Ok(Spanned::new(v.span(), *x)),
+            toml::Value::Integer(i) => Ok(Spanned::new(v.span(), *i as f64)),
+            other => Err(self.err(
+                v.span().start,
+                field,
+                self.text(v.span()),
+                format!(
+                    "expected {what}, a plain number without quotes or unit, e.g. 1.0; found {}",
+                    a_type(other)
+                ),
+            )),
+        }
+    }
     /// A quantity in SI.
     fn q(&self, v: &S, q: Quantity, field: &str) -> Result<f64, DeckError> {
         parse_quantity(v.get_ref(), q).map_err(|e| {
@@ -224,6 +415,42 @@ impl Ctx<'_> {
             ));
         }
         Ok(x)
+    }
+    /// `x`, the SI value of `v` (quantity `q`), when it lies in `range`.
+    fn within(
+        &self,
+        v: &S,
+        x: f64,
+        q: Quantity,
+        range: &Range,
+        field: &str,
+    ) -> Result<f64, DeckError> {
+        if range.contains(x) {
+            return Ok(x);
+        }
+        Err(self.err(
+            v.span().start,
+            field,
+            Some(format!("\"{}\"", v.get_ref())),
+            format!(
+                "{} {} is out of range: expected {}, {}; {}",
+                short(x),
+                q.si_unit(),
+                q.expected(),
+                range.text,
+                range.why
+            ),
+        ))
+    }
+    /// A quantity in SI within `range`.
+    fn q_in(&self, v: &S, q: Quantity, range: &Range, field: &str) -> Result<f64, DeckError> {
+        let x = self.q(v, q, field)?;
+        self.within(v, x, q, range, field)
+    }
+    /// A strictly positive quantity within `range`.
+    fn pos_in(&self, v: &S, q: Quantity, range: &Range, field: &str) -> Result<f64, DeckError> {
+        let x = self.pos(v, q, field)?;
+        self.within(v, x, q, range, field)
     }
     /// A plain number within (lo, hi) (open) or [lo, hi] when `closed`.
     fn num(
@@ -266,14 +493,23 @@ pub fn parse_deck(src: &str, file: &str, dir: Option<&Path>) -> Result<Package, 
         dir: dir.map(Path::to_path_buf),
     };
     let raw: RawDeck = toml::from_str(src).map_err(|e| toml_error(&ctx, &e))?;
-    build(&ctx, raw)
-}
-
-/// Whether `k` is a TOML key as written left of `=` (bare or dotted, maybe quoted).
-fn is_key(k: &str) -> bool {
-    !k.is_empty()
-        && k.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-. \"'".contains(c))
+    let package = build(&ctx, raw)?;
+    // the [design] table is part of the deck: `check` and every command refuse a bad one, and
+    // its zone names must be the package's
+    let (_, zone_at) = design_spec(&ctx)?;
+    let zones = crate::design::cases::zone_names(&package);
+    if let Some((name, at)) = zone_at.iter().find(|(n, _)| !zones.contains(n)) {
+        return Err(ctx.err(
+            *at,
+            &format!("design.zone_factors.{name}"),
+            None,
+            format!(
+                "no such zone; expected the name of one of the package's zones: {}",
+                zones.join(", ")
+            ),
+        ));
+    }
+    Ok(package)
 }
 
 /// What a required field holds, for "missing field" errors.
@@ -294,9 +530,131 @@ fn missing_hint(name: &str) -> String {
         (None, "material") => "; expected the name of one of the [materials.NAME] tables".into(),
         (None, "name") => "; expected a name, e.g. name = \"E\"".into(),
         (None, "cells") => "; expected \"axial\", \"radial\" or \"cross-core\"".into(),
-        (None, "top" | "bottom") => "; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")".into(),
+        (None, "package") => "; expected a [package] table with name, mass, cg, inertia and drop_height".into(),
+        (None, "acceptance") => "; expected an [acceptance] table, e.g. peak_g = \"60 g\"".into(),
+        (None, "overpack") => "; expected an [overpack] table with the overpack's profile".into(),
+        (None, "materials") => "; expected a [materials.NAME] table for each crush material".into(),
+        (None, "limiters") => "; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")".into(),
         _ => String::new(),
     }
+}
+
+/// Where offset `off` lies among the values that follow a table header (scanning from `start`,
+/// the start of the line after the header): the key (at the top level), then for each enclosing
+/// array the element's index and for each enclosing inline table the key whose value it is in,
+/// as a dotted path such as `regions[1].s_min` or `backbone[2]`. Multi-line arrays, strings
+/// (including multi-line ones) and comments are followed, so an error on a continuation line is
+/// placed in its element. At a key position (before `key =`) the key itself is not included.
+fn value_path(src: &str, start: usize, off: usize) -> String {
+    enum Frame {
+        Array(usize),
+        Inline(Option<String>),
+    }
+    let b = src.as_bytes();
+    let end = off.min(b.len());
+    let mut i = start.min(end);
+    let mut top: Option<String> = None;
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut expect_key = true;
+    // the end of the string starting at `i` (a quote)
+    let skip_string = |i: usize| -> usize {
+        let q = b[i];
+        let triple = b.get(i..i + 3).is_some_and(|t| t.iter().all(|&c| c == q));
+        let mut j = if triple { i + 3 } else { i + 1 };
+        while j < b.len() {
+            if q == b'"' && b[j] == b'\\' {
+                j += 2;
+                continue;
+            }
+            if b[j] == q && (!triple || b.get(j..j + 3).is_some_and(|t| t.iter().all(|&c| c == q)))
+            {
+                return j + if triple { 3 } else { 1 };
+            }
+            if !triple && b[j] == b'\n' {
+                return j;
+            }
+            j += 1;
+        }
+        j
+    };
+    while i < end {
+        let c = b[i];
+        if expect_key && (c.is_ascii_alphanumeric() || b"_-\"'".contains(&c)) {
+            // a key up to `=` (quoted parts may hold anything but their quote)
+            let mut j = i;
+            while j < b.len() && b[j] != b'=' && b[j] != b'\n' {
+                j = if b[j] == b'"' || b[j] == b'\'' {
+                    skip_string(j)
+                } else {
+                    j + 1
+                };
+            }
+            if j >= end || b.get(j) != Some(&b'=') {
+                break;
+            }
+            let key: String = src[i..j]
+                .split('.')
+                .map(|p| p.trim().trim_matches('"').trim_matches('\''))
+                .collect::<Vec<_>>()
+                .join(".");
+            match stack.last_mut() {
+                Some(Frame::Inline(k)) => *k = Some(key),
+                _ => top = Some(key),
+            }
+            expect_key = false;
+            i = j + 1;
+            continue;
+        }
+        match c {
+            b'#' => {
+                while i < end && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'"' | b'\'' => {
+                i = skip_string(i);
+                continue;
+            }
+            b'\n' if stack.is_empty() => {
+                top = None;
+                expect_key = true;
+            }
+            b'[' => stack.push(Frame::Array(0)),
+            b'{' => {
+                stack.push(Frame::Inline(None));
+                expect_key = true;
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Array(n)) => *n += 1,
+                Some(Frame::Inline(k)) => {
+                    *k = None;
+                    expect_key = true;
+                }
+                None => {}
+            },
+            b']' | b'}' => {
+                stack.pop();
+                expect_key = matches!(stack.last(), Some(Frame::Inline(None)));
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    let mut path = top.unwrap_or_default();
+    for f in &stack {
+        match f {
+            Frame::Array(n) => path.push_str(&format!("[{n}]")),
+            Frame::Inline(Some(k)) => {
+                if !path.is_empty() {
+                    path.push('.');
+                }
+                path.push_str(k);
+            }
+            Frame::Inline(None) => {}
+        }
+    }
+    path
 }
 
 /// A TOML syntax or structure error, located, with the dotted field it concerns when that can
@@ -338,10 +696,15 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || "_-. \"".contains(c))
     };
-    let header = src[..line_end]
-        .lines()
-        .map(uncomment)
-        .rfind(|l| is_header(l))
+    // the header and where the line after it starts
+    let (header, body_start) = src[..line_end]
+        .split_inclusive('\n')
+        .scan(0, |at, l| {
+            *at += l.len();
+            Some((uncomment(l), *at))
+        })
+        .filter(|(l, _)| is_header(l))
+        .last()
         .unwrap_or_default();
     let mut table = header
         .trim_start_matches('[')
@@ -357,12 +720,12 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
     }
     let line = &src[line_start..line_end];
     let on_header = is_header(&uncomment(line));
-    // `key = value` on the error's line, and whether the error lies inside the value
-    let (key, in_value) = match line.split_once('=') {
-        Some((k, _)) if is_key(k.trim()) => {
-            (Some(k.trim().to_string()), off > line_start + k.len())
-        }
-        _ => (None, false),
+    // where in the table's values the error is: the key, then indices of arrays and keys of
+    // inline tables, also over the lines of a multi-line array
+    let path = if on_header {
+        String::new()
+    } else {
+        value_path(src, body_start.min(off), off)
     };
     let quoted = |prefix: &str| {
         msg.strip_prefix(prefix)
@@ -379,24 +742,44 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
             .collect::<Vec<_>>()
             .join(".")
     };
-    let k = key.as_deref().unwrap_or("");
-    let field = if on_header && unknown.is_some() {
-        table.clone()
-    } else if let Some(m) = missing.as_ref().or(unknown.as_ref()) {
-        if in_value {
-            join(&[&table, k, m])
-        } else {
-            join(&[&table, m])
+    let field = match (&unknown, &missing) {
+        // a misspelt header: the header's path up to the unknown part ([materialz.x] -> materialz)
+        (Some(m), _) if on_header => {
+            let parts: Vec<&str> = table.split('.').collect();
+            let n = parts
+                .iter()
+                .position(|p| p.trim().trim_matches('"') == m)
+                .map_or(parts.len(), |i| i + 1);
+            parts[..n].join(".")
         }
-    } else {
-        join(&[&table, k])
+        (Some(m), _) | (None, Some(m)) => join(&[&table, &path, m]),
+        (None, None) => join(&[&table, &path]),
     };
     let field = if field.is_empty() {
         "deck".to_string()
     } else {
         field
     };
-    let hint = if msg.starts_with("invalid type") && msg.contains("expected a string") {
+    // the fields whose strings are names or words, not quantities with a unit
+    let plain = [
+        ("name", "\"E\""),
+        ("same_as", "\"top\""),
+        ("coupon", "\"coupon.csv\""),
+        ("fd_curve", "\"fd.csv\""),
+        ("fd_material", "\"al5052\""),
+        ("material", "\"al5052\""),
+        ("cells", "\"axial\""),
+        ("dist", "\"normal\""),
+        ("zones", "\"together\""),
+    ];
+    let last = field.rsplit('.').next().unwrap_or("");
+    let word = plain.iter().find(|(k, _)| *k == last);
+    let hint = if let (true, Some((k, eg))) = (
+        msg.starts_with("invalid type") && msg.contains("expected a string"),
+        word,
+    ) {
+        format!("; expected a string in quotes, e.g. {k} = {eg}")
+    } else if msg.starts_with("invalid type") && msg.contains("expected a string") {
         "; a dimensioned value is a string with its unit, e.g. \"9 m\", \"2500 psi\"".to_string()
     } else if msg.starts_with("invalid type") && msg.contains("expected f64") {
         "; expected a plain number without quotes or unit, e.g. 0.65".to_string()
@@ -441,11 +824,40 @@ pub fn builtin_example() -> Result<Package, DeckError> {
 
 // ---------------------------------------------------------------- building the package
 
+/// A material or zone name: not empty, and free of the characters that the names derived from it
+/// use as separators (`MATERIAL@ZONE#2` for a zone's own copy of a material, `--fit a,b`,
+/// ties `K=S`), so that every name the calibration writes and reads back stays unambiguous.
+fn check_name(ctx: &Ctx, name: &str, at: usize, field: &str, what: &str) -> Result<(), DeckError> {
+    let bad: Vec<char> = name.chars().filter(|c| "@#,=".contains(*c)).collect();
+    if name.trim().is_empty() || !bad.is_empty() {
+        return Err(ctx.err(
+            at,
+            field,
+            Some(format!("\"{name}\"")),
+            if bad.is_empty() {
+                format!("the {what} name is empty; expected a name such as \"al5052\" or \"E\"")
+            } else {
+                format!(
+                    "the {what} name contains '{}'; expected a name without @ # , = (they separate the names derived from it: MATERIAL@ZONE for a zone's own copy of a material, parameter lists, ties K=S)",
+                    bad[0]
+                )
+            },
+        ));
+    }
+    Ok(())
+}
+
 fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     let rp = raw.package.get_ref();
-    let mass = ctx.pos(&rp.mass, Quantity::Mass, "package.mass")?;
-    let cg = ctx.q(&rp.cg, Quantity::Length, "package.cg")?;
-    let drop_height = ctx.pos(&rp.drop_height, Quantity::Length, "package.drop_height")?;
+    let mass = ctx.pos_in(&rp.mass, Quantity::Mass, &PACKAGE_MASS, "package.mass")?;
+    let cg = ctx.q_in(&rp.cg, Quantity::Length, &COORDINATE, "package.cg")?;
+    let drop_height = ctx.pos_in(
+        &rp.drop_height,
+        Quantity::Length,
+        &DROP_HEIGHT,
+        "package.drop_height",
+    )?;
+    let v0 = (2.0 * G0 * drop_height).sqrt();
     let inertia = match (&rp.inertia, rp.inertia_parts.is_empty()) {
         (Some(i), true) => ctx.pos(i, Quantity::Inertia, "package.inertia")?,
         (None, false) => inertia_from_parts(ctx, &rp.inertia_parts, cg)?,
@@ -466,18 +878,14 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             ))
         }
     };
-    let peak_g = ctx.pos(
+    let peak_g = ctx.pos_in(
         &raw.acceptance.get_ref().peak_g,
         Quantity::Acceleration,
+        &PEAK_G,
         "acceptance.peak_g",
     )? / G0;
 
-    let overpack = solid(
-        ctx,
-        &raw.overpack.get_ref().profile,
-        "overpack.profile",
-        1.0,
-    )?;
+    let overpack = solid(ctx, &raw.overpack.get_ref().profile, "overpack.profile")?;
 
     let overpack_at = raw.overpack.get_ref().profile.span().start;
     let (x0, x1) = overpack.s_range();
@@ -495,18 +903,45 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     let mut names: Vec<String> = Vec::new();
     let mut materials = Vec::new();
     for (name, m) in &raw.materials {
-        materials.push(material(ctx, name, m)?);
+        check_name(
+            ctx,
+            name,
+            m.span().start,
+            &format!("materials.{name}"),
+            "material",
+        )?;
+        materials.push(material(ctx, name, m, v0)?);
         names.push(name.clone());
     }
 
+    let loads = Loads { mass, peak_g };
     let lims = &raw.limiters;
-    let top_raw = lims.top.get_ref();
-    let top_at = lims.top.span().start;
+    let (top_sp, bottom_sp) = match (&lims.top, &lims.bottom) {
+        (Some(t), Some(b)) => (t, b),
+        (t, b) => {
+            let (missing, other) = if t.is_none() {
+                ("top", b.as_ref())
+            } else {
+                ("bottom", t.as_ref())
+            };
+            return Err(ctx.err(
+                other.map_or(0, |o| o.span().start),
+                &format!("limiters.{missing}"),
+                None,
+                format!(
+                    "missing table [limiters.{missing}]; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")"
+                ),
+            ));
+        }
+    };
+    let top_raw = top_sp.get_ref();
+    let top_at = top_sp.span().start;
     let top = limiter(
         ctx,
         top_raw,
         top_at,
         End::Top,
+        &loads,
         &names,
         &mut materials,
         &overpack,
@@ -521,7 +956,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             "only the bottom limiter may be same_as = \"top\"; describe the top limiter in full",
         ));
     }
-    let bottom_raw = lims.bottom.get_ref();
+    let bottom_raw = bottom_sp.get_ref();
     if let Some(same) = &bottom_raw.same_as {
         let b = bottom_raw;
         let others = [
@@ -532,6 +967,8 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
             ("backbone", b.backbone.is_some()),
             ("zones", b.zones.is_some()),
             ("attachment", b.attachment.is_some()),
+            ("fd_curve", b.fd_curve.is_some()),
+            ("fd_material", b.fd_material.is_some()),
         ];
         let given: Vec<&str> = others.iter().filter(|(_, g)| *g).map(|(n, _)| *n).collect();
         if !given.is_empty() {
@@ -561,6 +998,7 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
                 top_raw,
                 top_at,
                 End::Bottom,
+                &loads,
                 &names,
                 &mut materials,
                 &overpack,
@@ -571,8 +1009,9 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         None => limiter(
             ctx,
             bottom_raw,
-            lims.bottom.span().start,
+            bottom_sp.span().start,
             End::Bottom,
+            &loads,
             &names,
             &mut materials,
             &overpack,
@@ -595,6 +1034,81 @@ fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
                 "the two limiters weigh {limiter_mass:.0} kg together (top {:.0} kg + bottom {:.0} kg), not less than the package mass {mass:.0} kg; package.mass is the total, limiters included",
                 top.mass, bottom.mass
             ),
+        ));
+    }
+    // the radius of gyration k = sqrt(I / M): no mass distribution inside the package has k above
+    // the largest distance from the CG to a point of it (each mass m at distance d adds at most
+    // m d^2 to I); below a thousandth of its length the inertia is a typing error (real
+    // packages: k / L about 0.2 to 0.3) and rotations blow up
+    let mut d_max: f64 = 0.0;
+    let (mut x_lo, mut x_hi) = overpack.s_range();
+    let points = overpack.profile.iter().copied().chain(
+        [(&top, 1.0), (&bottom, -1.0)]
+            .into_iter()
+            .flat_map(|(l, sign)| {
+                l.geometry
+                    .envelope
+                    .profile
+                    .iter()
+                    .map(move |&(s, r)| (sign * s, r))
+            }),
+    );
+    for (x, r) in points {
+        d_max = d_max.max((x - cg).hypot(r));
+        x_lo = x_lo.min(x);
+        x_hi = x_hi.max(x);
+    }
+    let k = (inertia / mass).sqrt();
+    let k_min = 1e-3 * (x_hi - x_lo);
+    if !(k.is_finite() && k <= d_max * (1.0 + 1e-9) && k >= k_min) {
+        let (at, field, value, from) = match (&rp.inertia, rp.inertia_parts.first()) {
+            (Some(i), _) => (
+                i.span().start,
+                "package.inertia",
+                Some(format!("\"{}\"", i.get_ref())),
+                String::new(),
+            ),
+            (None, Some(p)) => {
+                let parts: f64 = rp
+                    .inertia_parts
+                    .iter()
+                    .filter_map(|p| ctx.q(&p.get_ref().mass, Quantity::Mass, "").ok())
+                    .sum();
+                (
+                    p.span().start,
+                    "package.inertia_parts",
+                    None,
+                    format!(" (from the parts, whose masses add up to {parts:.4e} kg)"),
+                )
+            }
+            (None, None) => (
+                raw.package.span().start,
+                "package.inertia",
+                None,
+                String::new(),
+            ),
+        };
+        let why = if k < k_min {
+            format!("below a thousandth of the package's overall length {:.4} m: real packages have k of some 0.2 to 0.3 times their length", x_hi - x_lo)
+        } else {
+            format!("more than the largest distance from the CG to any point of the package, {d_max:.4} m, which no distribution of its mass {mass:.4e} kg can give")
+        };
+        return Err(ctx.err(
+            at,
+            field,
+            value,
+            format!(
+                "the inertia {inertia:.4e} kg m^2{from} gives a radius of gyration k = sqrt(I / M) = {k:.4e} m, {why}; expected {}, with k between {k_min:.4e} m and {d_max:.4} m",
+                Quantity::Inertia.expected()
+            ),
+        ));
+    }
+    if rp.name.get_ref().trim().is_empty() {
+        return Err(ctx.err(
+            rp.name.span().start,
+            "package.name",
+            Some(format!("\"{}\"", rp.name.get_ref())),
+            "the name is empty; expected the package's name, shown in every report, e.g. name = \"my cask\"",
         ));
     }
     Ok(Package {
@@ -623,10 +1137,10 @@ fn inertia_from_parts(
     for (i, p) in parts.iter().enumerate() {
         let f = |n: &str| format!("package.inertia_parts[{i}].{n}");
         let p = p.get_ref();
-        let m = ctx.pos(&p.mass, Quantity::Mass, &f("mass"))?;
-        let r = ctx.pos(&p.radius, Quantity::Length, &f("radius"))?;
-        let a = ctx.q(&p.x_min, Quantity::Length, &f("x_min"))?;
-        let b = ctx.q(&p.x_max, Quantity::Length, &f("x_max"))?;
+        let m = ctx.pos_in(&p.mass, Quantity::Mass, &PART_MASS, &f("mass"))?;
+        let r = ctx.pos_in(&p.radius, Quantity::Length, &COORDINATE, &f("radius"))?;
+        let a = ctx.q_in(&p.x_min, Quantity::Length, &COORDINATE, &f("x_min"))?;
+        let b = ctx.q_in(&p.x_max, Quantity::Length, &COORDINATE, &f("x_max"))?;
         if b <= a {
             return Err(ctx.err(
                 p.x_max.span().start,
@@ -650,32 +1164,43 @@ fn inertia_from_parts(
     Ok(total)
 }
 
-fn solid(
-    ctx: &Ctx,
-    pts: &Spanned<Vec<[S; 2]>>,
-    field: &str,
-    sign: f64,
-) -> Result<SolidOfRevolution, DeckError> {
+fn solid(ctx: &Ctx, pts: &Profile, field: &str) -> Result<SolidOfRevolution, DeckError> {
+    const EG: &str = "A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]";
+    let mut raw: Vec<[S; 2]> = Vec::new();
     let mut v = Vec::new();
-    for (i, [s, r]) in pts.get_ref().iter().enumerate() {
-        let s_val = ctx.q(s, Quantity::Length, &format!("{field}[{i}][0]"))?;
-        let r_val = ctx.q(r, Quantity::Length, &format!("{field}[{i}][1]"))?;
+    for (i, pt) in pts.get_ref().iter().enumerate() {
+        let at = format!("{field}[{i}]");
+        let (a, b) = ctx.two(
+            pt,
+            &at,
+            "a point [s, r] of two lengths, e.g. [\"81.5 in\", \"64 in\"]",
+        )?;
+        let (s, r) = (
+            ctx.string(a, Quantity::Length, &format!("{at}[0]"))?,
+            ctx.string(b, Quantity::Length, &format!("{at}[1]"))?,
+        );
+        let s_val = ctx.q_in(&s, Quantity::Length, &COORDINATE, &format!("{at}[0]"))?;
+        let r_val = ctx.q(&r, Quantity::Length, &format!("{at}[1]"))?;
         if r_val < 0.0 {
             return Err(ctx.err(
                 r.span().start,
-                &format!("{field}[{i}][1]"),
+                &format!("{at}[1]"),
                 Some(format!("\"{}\"", r.get_ref())),
                 "a radius must not be negative; expected a length >= 0",
             ));
         }
-        v.push((sign * s_val, r_val));
+        let r_val = ctx.within(
+            &r,
+            r_val,
+            Quantity::Length,
+            &COORDINATE,
+            &format!("{at}[1]"),
+        )?;
+        v.push((s_val, r_val));
+        raw.push([s, r]);
     }
-    if sign < 0.0 {
-        v.reverse();
-    }
-    SolidOfRevolution::new(v).map_err(|e| {
-        // point at the offending point where there is one (indices are in profile order; a
-        // reversed profile never reaches here with an index, it is only used for the overpack)
+    let solid = SolidOfRevolution::new(v).map_err(|e| {
+        // point at the offending point where there is one
         let at = match &e {
             ProfileError::Decreasing { index, .. } | ProfileError::NegativeRadius { index, .. } => {
                 Some(*index)
@@ -683,26 +1208,72 @@ fn solid(
             ProfileError::NotFinite(index) => Some(*index),
             _ => None,
         }
-        .filter(|_| sign > 0.0)
-        .and_then(|i| pts.get_ref().get(i).map(|p| (i, &p[0])));
+        .and_then(|i| raw.get(i).map(|p| (i, &p[0])));
         match at {
             Some((i, s)) => ctx.err(
                 s.span().start,
                 &format!("{field}[{i}][0]"),
                 Some(format!("\"{}\"", s.get_ref())),
-                format!("{e}. A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"),
+                format!("{e}. {EG}"),
             ),
-            None => ctx.err(
-                pts.span().start,
-                field,
-                None,
-                format!("{e}. A profile is a list of [s, r] points with s not decreasing, e.g. [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"),
-            ),
+            None => ctx.err(pts.span().start, field, None, format!("{e}. {EG}")),
         }
-    })
+    })?;
+    let (s0, s1) = solid.s_range();
+    let size = [
+        (s1 - s0, "its length"),
+        (solid.max_radius(), "its largest radius"),
+    ];
+    if let Some((x, what)) = size.iter().find(|(x, _)| *x < MIN_SIZE) {
+        return Err(ctx.err(
+            pts.span().start,
+            field,
+            None,
+            format!(
+                "{what} is {x:e} m, below 1 mm: no limiter or overpack (not even a scale model's) is that small; check the units of its points"
+            ),
+        ));
+    }
+    // A flat face (points at one s, and the end faces that join the first and last points to the
+    // axis) runs one way; one that turns back (r 0 -> 2 -> 1 at one s) retraces itself: the
+    // meridian folds back and the solid it describes is not what was meant.
+    let prof = &solid.profile;
+    let n = prof.len();
+    let (s_first, s_last) = solid.s_range();
+    let ext: Vec<(f64, f64)> = std::iter::once((s_first, 0.0))
+        .chain(prof.iter().copied())
+        .chain(std::iter::once((s_last, 0.0)))
+        .collect();
+    for j in 2..ext.len() {
+        let ((sa, ra), (sb, rb), (sc, rc)) = (ext[j - 2], ext[j - 1], ext[j]);
+        if sa == sb && sb == sc && (rb - ra) * (rc - rb) < 0.0 {
+            let i = (j - 1).min(n - 1);
+            let r = &raw[i][1];
+            let faces = if j == 2 || j == ext.len() - 1 {
+                " (the end face joins the first and last points to the axis)"
+            } else {
+                ""
+            };
+            return Err(ctx.err(
+                r.span().start,
+                &format!("{field}[{i}][1]"),
+                Some(format!("\"{}\"", r.get_ref())),
+                format!(
+                    "the profile folds back on itself at s = {sb:.4} m: at that one s the radius runs {ra:.4} m -> {rb:.4} m -> {rc:.4} m{faces}, so the face runs back over itself; a flat face goes one way (outward or inward): remove the point, or describe the part as two profiles. {EG}"
+                ),
+            ));
+        }
+    }
+    Ok(solid)
 }
 
-fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material, DeckError> {
+/// A `[materials.NAME]` table; `v0` is the impact speed (m/s), the bound of z = a + b v.
+fn material(
+    ctx: &Ctx,
+    name: &str,
+    m: &Spanned<RawMaterial>,
+    v0: f64,
+) -> Result<Material, DeckError> {
     let at = |n: &str| format!("materials.{name}.{n}");
     let r = m.get_ref();
     let law = match (&r.coupon, &r.lockup_strain) {
@@ -736,7 +1307,7 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
             }
         }
         (Some(c), Some(_)) => {
-            return Err(ctx.err(c.span().start, &at("coupon"), None, "give either a coupon table or lockup_strain (analytic law), not both"))
+            return Err(ctx.err(c.span().start, &at("coupon"), Some(format!("\"{}\"", c.get_ref())), "give either a coupon table or lockup_strain (analytic law), not both"))
         }
         (None, None) => {
             return Err(ctx.err(
@@ -768,30 +1339,55 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
         (Some(a), None, None) => {
             let a = ctx.num(a, 0.0, 100.0, false, &at("dynamic.a"), "the intercept a of z = a + b v")?;
             let b = match &d.b {
-                Some(b) => ctx.q(b, Quantity::InverseVelocity, &at("dynamic.b"))?,
+                Some(bs) => {
+                    let b = ctx.q(bs, Quantity::InverseVelocity, &at("dynamic.b"))?;
+                    let shown = Some(format!("\"{}\"", bs.get_ref()));
+                    if b < 0.0 {
+                        return Err(ctx.err(bs.span().start, &at("dynamic.b"), shown, "the slope b of z = a + b v must not be negative; expected an inverse velocity >= 0, e.g. \"0.01 s/m\""));
+                    }
+                    if a + b * v0 >= Z_MAX {
+                        return Err(ctx.err(
+                            bs.span().start,
+                            &at("dynamic.b"),
+                            shown,
+                            format!(
+                                "z = a + b v at the impact speed V0 = {v0:.4} m/s is {:.4e}, not below {Z_MAX} (the range (0, {Z_MAX}) of every dynamic multiplier in the deck); expected an inverse velocity >= 0 and below (100 - a) / V0 = {:.4} s/m, e.g. \"0.01 s/m\"",
+                                a + b * v0,
+                                (Z_MAX - a) / v0
+                            ),
+                        ));
+                    }
+                    b
+                }
                 None => 0.0,
             };
-            if b < 0.0 {
-                return Err(ctx.err(r.dynamic.span().start, &at("dynamic.b"), None, "the slope b of z = a + b v must not be negative; expected e.g. \"0.01 s/m\""));
-            }
             DynamicLaw::Linear { a, b }
         }
         (None, Some(c), None) => DynamicLaw::Constant(ctx.num(c, 0.0, 100.0, false, &at("dynamic.constant"), "a constant dynamic multiplier z")?),
         (None, None, Some(t)) => {
             let mut vs = Vec::new();
             let mut zs = Vec::new();
-            for (i, row) in t.iter().enumerate() {
-                let (v, z) = row.get_ref();
-                let vv = ctx.q(v, Quantity::Velocity, &at(&format!("dynamic.table[{i}][0]")))?;
-                let zz = ctx.num(z, 0.0, 100.0, false, &at(&format!("dynamic.table[{i}][1]")), "a dynamic multiplier z")?;
+            for (i, row) in t.get_ref().iter().enumerate() {
+                let fi = |k: usize| at(&format!("dynamic.table[{i}][{k}]"));
+                let (v, z) = ctx.two(row, &at(&format!("dynamic.table[{i}]")), "a row [velocity, z], e.g. [\"15 m/s\", 1.2]")?;
+                let (v, z) = (ctx.string(v, Quantity::Velocity, &fi(0))?, ctx.number(z, &fi(1), "a dynamic multiplier z")?);
+                let vv = ctx.q(&v, Quantity::Velocity, &fi(0))?;
+                if vv >= 0.0 {
+                    ctx.within(&v, vv, Quantity::Velocity, &VELOCITY, &fi(0))?;
+                }
+                let zz = ctx.num(&z, 0.0, 100.0, false, &fi(1), "a dynamic multiplier z")?;
                 if vs.last().is_some_and(|&p: &f64| vv <= p) || (i == 0 && vv < 0.0) {
-                    return Err(ctx.err(row.span().start, &at("dynamic.table"), Some(format!("\"{}\"", v.get_ref())), "velocities must start at >= 0 and increase strictly"));
+                    let why = match vs.last() {
+                        Some(p) => format!("{vv} m/s is not above the previous row's {p} m/s"),
+                        None => format!("{vv} m/s is negative"),
+                    };
+                    return Err(ctx.err(v.span().start, &fi(0), Some(format!("\"{}\"", v.get_ref())), format!("{why}; expected a velocity, the velocities starting at >= 0 and increasing strictly")));
                 }
                 vs.push(vv);
                 zs.push(zz);
             }
             if vs.is_empty() {
-                return Err(ctx.err(r.dynamic.span().start, &at("dynamic.table"), None, "the table is empty"));
+                return Err(ctx.err(t.span().start, &at("dynamic.table"), None, "the table is empty; expected rows [velocity, z], e.g. table = [[\"0 m/s\", 1.0], [\"15 m/s\", 1.2]]"));
             }
             DynamicLaw::Table(vs.into_iter().zip(zs).collect())
         }
@@ -806,14 +1402,17 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
     };
     let mut temperature_factor = Vec::new();
     for (i, row) in r.temperature.iter().enumerate() {
-        let (t, f) = row.get_ref();
-        let tk = ctx.q(
-            t,
-            Quantity::Temperature,
-            &at(&format!("temperature[{i}][0]")),
+        let fi = |k: usize| at(&format!("temperature[{i}][{k}]"));
+        let (t, f) = ctx.two(
+            row,
+            &at(&format!("temperature[{i}]")),
+            "a row [temperature, factor], e.g. [\"-29 C\", 1.0]",
         )?;
+        let t = ctx.string(t, Quantity::Temperature, &fi(0))?;
+        let f = ctx.number(f, &fi(1), "a crush-strength factor")?;
+        let tk = ctx.q_in(&t, Quantity::Temperature, &TEMPERATURE, &fi(0))?;
         let ff = ctx.num(
-            f,
+            &f,
             0.0,
             100.0,
             false,
@@ -825,10 +1424,10 @@ fn material(ctx: &Ctx, name: &str, m: &Spanned<RawMaterial>) -> Result<Material,
             .is_some_and(|&(p, _): &(f64, f64)| tk <= p)
         {
             return Err(ctx.err(
-                row.span().start,
-                &at("temperature"),
+                t.span().start,
+                &fi(0),
                 Some(format!("\"{}\"", t.get_ref())),
-                "temperatures must increase strictly",
+                "temperatures must increase strictly; expected a temperature above the previous row's",
             ));
         }
         temperature_factor.push((tk, ff));
@@ -958,12 +1557,20 @@ fn coupon(ctx: &Ctx, c: &S, field: &str) -> Result<PressureLaw, DeckError> {
     })
 }
 
+/// What the checks of a limiter need of the package: its mass (kg) and the acceptance limit
+/// (in g).
+struct Loads {
+    mass: f64,
+    peak_g: f64,
+}
+
 #[allow(clippy::too_many_arguments)]
 fn limiter(
     ctx: &Ctx,
     r: &RawLimiter,
     at_offset: usize,
     end: End,
+    loads: &Loads,
     names: &[String],
     materials: &mut Vec<Material>,
     overpack: &SolidOfRevolution,
@@ -990,21 +1597,36 @@ fn limiter(
         Quantity::Mass,
         &f("mass"),
     )?;
-    let k_u = ctx.pos(
-        &need(
-            r.unloading_stiffness.as_ref(),
-            "unloading_stiffness",
-            "\"1.5e7 lbf/in\"",
-        )?,
-        Quantity::Stiffness,
-        &f("unloading_stiffness"),
+    let k_u_raw = need(
+        r.unloading_stiffness.as_ref(),
+        "unloading_stiffness",
+        "\"1.5e7 lbf/in\"",
     )?;
+    let k_u = ctx.pos(&k_u_raw, Quantity::Stiffness, &f("unloading_stiffness"))?;
     let env_raw = r.envelope.as_ref().ok_or_else(|| ctx.err(at_offset, &f("envelope"), None, "missing; expected the envelope profile, e.g. envelope = [[\"81.5 in\", \"64 in\"], [\"134.7 in\", \"64 in\"]]"))?;
-    let envelope = solid(ctx, env_raw, &f("envelope"), 1.0)?;
+    let envelope = solid(ctx, env_raw, &f("envelope"))?;
     let (s0, s1) = envelope.s_range();
+    // the elastic spring-back F / k_u of the unloading line at the acceptance deceleration must
+    // be shorter than the limiter itself: a softer line is not an unloading line (and makes the
+    // drop's elastic energy F^2 / 2 k_u overflow)
+    let size = (s1 - s0).max(envelope.max_radius());
+    let force = loads.mass * loads.peak_g * G0;
+    let k_min = force / size;
+    if k_u < k_min {
+        return Err(ctx.err(
+            k_u_raw.span().start,
+            &f("unloading_stiffness"),
+            Some(format!("\"{}\"", k_u_raw.get_ref())),
+            format!(
+                "an unloading line this soft is not physical: at the acceptance deceleration the package's force M x peak_g = {force:.4e} N would spring back F / k_u = {:.4e} m, more than the limiter's size {size:.4} m (the larger of its envelope's length and radius); expected a stiffness of at least {k_min:.4e} N/m ({:.4e} lbf/in), e.g. \"2e7 lbf/in\" for a 130 t package",
+                force / k_u,
+                k_min / (crate::units::POUND_FORCE / crate::units::INCH)
+            ),
+        ));
+    }
     let centroid_s = match &r.centroid {
         Some(c) => {
-            let v = ctx.q(c, Quantity::Length, &f("centroid"))?;
+            let v = ctx.q_in(c, Quantity::Length, &COORDINATE, &f("centroid"))?;
             if v < s0 || v > s1 {
                 return Err(ctx.err(
                     c.span().start,
@@ -1041,7 +1663,7 @@ fn limiter(
     let backbone = r.backbone.clone().unwrap_or_default();
     for (i, b) in backbone.iter().enumerate() {
         let name = f(&format!("backbone[{i}]"));
-        let sb = solid(ctx, b, &name, 1.0)?;
+        let sb = solid(ctx, b, &name)?;
         if let Some(p) = sb.clipped_below(s0) {
             parts.push(p);
             sources.push((name, b.span().start));
@@ -1085,15 +1707,29 @@ fn limiter(
     }
     let attachment = match &r.attachment {
         Some(a) => Some(Attachment {
-            axial: ctx.pos(&a.get_ref().axial, Quantity::Force, &f("attachment.axial"))?,
-            transverse: ctx.pos(
+            axial: ctx.pos_in(
+                &a.get_ref().axial,
+                Quantity::Force,
+                &FORCE,
+                &f("attachment.axial"),
+            )?,
+            transverse: ctx.pos_in(
                 &a.get_ref().transverse,
                 Quantity::Force,
+                &FORCE,
                 &f("attachment.transverse"),
             )?,
         }),
         None => None,
     };
+    if let (Some(m), None) = (&r.fd_material, &r.fd_curve) {
+        return Err(ctx.err(
+            m.span().start,
+            &f("fd_material"),
+            Some(format!("\"{}\"", m.get_ref())),
+            "fd_material names the dynamic multiplier of a user F-d curve, but the limiter has no fd_curve; give fd_curve = \"FILE.csv\" or remove fd_material",
+        ));
+    }
     let tabulated = match &r.fd_curve {
         Some(c) => Some(fd_curve(
             ctx,
@@ -1252,6 +1888,22 @@ fn fd_curve(
                 row[1]
             )));
         }
+        for (x, r, q, k) in [
+            (d, &COORDINATE, Quantity::Length, 0),
+            (f, &FORCE, Quantity::Force, 1),
+        ] {
+            if !r.contains(x) {
+                return Err(bad(format!(
+                    "{file} line {lineno}, column {}: {} {} is out of range: expected {}, {}; {}",
+                    k + 1,
+                    row[k],
+                    if k == 0 { &du } else { &fu },
+                    q.expected(),
+                    r.text,
+                    r.why
+                )));
+            }
+        }
         crush.push(d);
         force.push(f);
     }
@@ -1301,7 +1953,7 @@ fn zones(
             at_offset,
             &format!("{at}.zones"),
             None,
-            "missing: a limiter needs at least one honeycomb zone ([[limiters.top.zones]])",
+            format!("missing: a limiter needs at least one honeycomb zone ([[{at}.zones]]), or an fd_curve"),
         ));
     }
     let mut out = Vec::new();
@@ -1316,7 +1968,11 @@ fn zones(
                     z.material.span().start,
                     &f("material"),
                     Some(format!("\"{}\"", z.material.get_ref())),
-                    format!("no such material; expected one of: {}", names.join(", ")),
+                    if names.is_empty() {
+                        "no such material: the deck has no [materials.NAME] table; expected the name of one".to_string()
+                    } else {
+                        format!("no such material; expected one of: {}", names.join(", "))
+                    },
                 )
             })?;
         let cells = match z.cells.get_ref().as_str() {
@@ -1332,7 +1988,19 @@ fn zones(
                 ))
             }
         };
-        let strength = ctx.pos(&z.crush_strength, Quantity::Pressure, &f("crush_strength"))?;
+        check_name(
+            ctx,
+            z.name.get_ref(),
+            z.name.span().start,
+            &f("name"),
+            "zone",
+        )?;
+        let strength = ctx.pos_in(
+            &z.crush_strength,
+            Quantity::Pressure,
+            &CRUSH_STRENGTH,
+            &f("crush_strength"),
+        )?;
         if out
             .iter()
             .any(|o: &HoneycombZone| &o.name == z.name.get_ref())
@@ -1345,11 +2013,16 @@ fn zones(
             ));
         }
         let mut regions = Vec::new();
-        for (j, g) in z.regions.iter().enumerate() {
+        for (j, g) in z.regions().iter().enumerate() {
             let gr = g.get_ref();
             let b = |v: &Option<S>, n: &str, default: f64| -> Result<f64, DeckError> {
                 match v {
-                    Some(v) => ctx.q(v, Quantity::Length, &f(&format!("regions[{j}].{n}"))),
+                    Some(v) => ctx.q_in(
+                        v,
+                        Quantity::Length,
+                        &COORDINATE,
+                        &f(&format!("regions[{j}].{n}")),
+                    ),
                     None => Ok(default),
                 }
             };
@@ -1359,12 +2032,52 @@ fn zones(
                 r_min: b(&gr.r_min, "r_min", 0.0)?,
                 r_max: b(&gr.r_max, "r_max", f64::INFINITY)?,
             };
-            if region.s_min >= region.s_max || region.r_min >= region.r_max || region.r_min < 0.0 {
+            // at the bound that makes the region empty (the upper one when both are given)
+            let at_bound = |upper: &Option<S>, lower: &Option<S>, un: &str, ln: &str| {
+                let spot = |v: &S, n: &str| {
+                    (
+                        v.span().start,
+                        f(&format!("regions[{j}].{n}")),
+                        Some(format!("\"{}\"", v.get_ref())),
+                    )
+                };
+                match (upper, lower) {
+                    (Some(v), _) => spot(v, un),
+                    (None, Some(v)) => spot(v, ln),
+                    // both open: never empty
+                    (None, None) => (g.span().start, f(&format!("regions[{j}]")), None),
+                }
+            };
+            if let (Some(v), true) = (&gr.r_min, region.r_min < 0.0) {
                 return Err(ctx.err(
-                    g.span().start,
-                    &f(&format!("regions[{j}]")),
-                    None,
-                    "an empty region: expected s_min < s_max and 0 <= r_min < r_max",
+                    v.span().start,
+                    &f(&format!("regions[{j}].r_min")),
+                    Some(format!("\"{}\"", v.get_ref())),
+                    "a radius must not be negative; expected a length >= 0 (an omitted r_min is 0, the axis)",
+                ));
+            }
+            if region.s_min >= region.s_max {
+                let (off, field, value) = at_bound(&gr.s_max, &gr.s_min, "s_max", "s_min");
+                return Err(ctx.err(
+                    off,
+                    &field,
+                    value,
+                    format!(
+                        "an empty region: s_max = {:.4} m is not above s_min = {:.4} m; expected s_min < s_max (a region is s_min <= s < s_max)",
+                        region.s_max, region.s_min
+                    ),
+                ));
+            }
+            if region.r_min >= region.r_max {
+                let (off, field, value) = at_bound(&gr.r_max, &gr.r_min, "r_max", "r_min");
+                return Err(ctx.err(
+                    off,
+                    &field,
+                    value,
+                    format!(
+                        "an empty region: r_max = {:.4} m is not above r_min = {:.4} m; expected 0 <= r_min < r_max (a region is r_min <= r < r_max)",
+                        region.r_max, region.r_min
+                    ),
                 ));
             }
             if !region_has_honeycomb(&region, envelope, core) {
@@ -1383,9 +2096,14 @@ fn zones(
         };
         let rest = z.rest.as_ref().is_some_and(|r| *r.get_ref());
         if !rest && regions.is_empty() {
-            return Err(ctx.err(zs.span().start, &f("regions"), None, "a zone needs regions, or rest = true for the zone that fills the remaining honeycomb"));
+            // at `regions = []` when written, else at the zone's header
+            let at = z
+                .regions
+                .as_ref()
+                .map_or(zs.span().start, |r| r.span().start);
+            return Err(ctx.err(at, &f("regions"), None, "a zone needs regions, or rest = true for the zone that fills the remaining honeycomb"));
         }
-        if let (true, Some(g)) = (rest, z.regions.first()) {
+        if let (true, Some(g)) = (rest, z.regions().first()) {
             return Err(ctx.err(
                 z.rest.as_ref().map_or(g.span().start, |r| r.span().start),
                 &f("rest"),
@@ -1443,7 +2161,7 @@ fn zones(
                     if a.overlap(b, &bounds) > 1e-12 * (s1 - s0) * bounds.r_max {
                         let here = raw[j]
                             .get_ref()
-                            .regions
+                            .regions()
                             .get(bi)
                             .map_or(raw[j].span().start, |g| g.span().start);
                         return Err(ctx.err(
@@ -1515,7 +2233,7 @@ struct RawDesignDeck {
 struct RawDesign {
     crush_factors: Option<Spanned<Vec<F>>>,
     weight_factors: Option<Spanned<Vec<F>>>,
-    temperatures: Option<Vec<S>>,
+    temperatures: Option<Spanned<Vec<S>>>,
     ambient: Option<S>,
     zones: Option<S>,
     #[serde(default)]
@@ -1536,29 +2254,33 @@ struct RawMonteCarlo {
 #[serde(deny_unknown_fields)]
 struct RawDist {
     dist: S,
-    value: Option<toml::Value>,
-    mean: Option<toml::Value>,
-    sd: Option<toml::Value>,
-    min: Option<toml::Value>,
-    max: Option<toml::Value>,
+    value: Option<Spanned<toml::Value>>,
+    mean: Option<Spanned<toml::Value>>,
+    sd: Option<Spanned<toml::Value>>,
+    min: Option<Spanned<toml::Value>>,
+    max: Option<Spanned<toml::Value>>,
 }
 
 /// The design study declared in a deck's optional `[design]` table (defaults where absent, see
-/// [`crate::design::DesignSpec`]). Errors name the line and column like [`parse_deck`]'s.
+/// [`crate::design::DesignSpec`]). Errors name the line and column of the offending key like
+/// [`parse_deck`]'s. [`parse_deck`] reads the table too, and also checks that the zones of
+/// `zone_factors` exist.
 pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, DeckError> {
-    use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
     let ctx = Ctx {
         file: file.to_string(),
         src,
         dir: None,
     };
-    let raw: RawDesignDeck = toml::from_str(src).map_err(|e| {
-        let off = e.span().map_or(0, |s| s.start);
-        ctx.err(off, "design", None, e.message().to_string())
-    })?;
+    design_spec(&ctx).map(|(spec, _)| spec)
+}
+
+/// The `[design]` table, and where each `zone_factors` list is (zone name, offset).
+fn design_spec(ctx: &Ctx) -> Result<(crate::design::DesignSpec, Vec<(String, usize)>), DeckError> {
+    use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
+    let raw: RawDesignDeck = toml::from_str(ctx.src).map_err(|e| toml_error(ctx, &e))?;
     let mut spec = DesignSpec::default();
     let Some(d) = raw.design else {
-        return Ok(spec);
+        return Ok((spec, Vec::new()));
     };
     let table_at = d.span().start;
     let d = d.into_inner();
@@ -1573,13 +2295,14 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
         }
         v.get_ref()
             .iter()
-            .map(|x| {
+            .enumerate()
+            .map(|(i, x)| {
                 ctx.num(
                     x,
                     0.0,
                     100.0,
                     false,
-                    field,
+                    &format!("{field}[{i}]"),
                     "a positive factor on the nominal value (1 = nominal)",
                 )
             })
@@ -1592,20 +2315,30 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
         spec.weight_factors = factors(v, "design.weight_factors")?;
     }
     if let Some(ts) = &d.temperatures {
+        if ts.get_ref().is_empty() {
+            return Err(ctx.err(
+                ts.span().start,
+                "design.temperatures",
+                None,
+                "the list is empty; expected temperatures such as [\"-29 C\", \"21 C\", \"38 C\"]",
+            ));
+        }
         spec.temperatures = ts
+            .get_ref()
             .iter()
             .enumerate()
             .map(|(i, t)| {
-                ctx.q(
+                ctx.q_in(
                     t,
                     Quantity::Temperature,
+                    &TEMPERATURE,
                     &format!("design.temperatures[{i}]"),
                 )
             })
             .collect::<Result<_, _>>()?;
     }
     if let Some(a) = &d.ambient {
-        spec.ambient = ctx.q(a, Quantity::Temperature, "design.ambient")?;
+        spec.ambient = ctx.q_in(a, Quantity::Temperature, &TEMPERATURE, "design.ambient")?;
     }
     if let Some(z) = &d.zones {
         spec.coupling = match z.get_ref().as_str() {
@@ -1616,32 +2349,51 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
             }
         };
     }
+    let mut zone_at = Vec::new();
     for (name, v) in &d.zone_factors {
+        let field = format!("design.zone_factors.{name}");
+        let fs = factors(v, &field)?;
+        if spec.coupling == ZoneCoupling::Together && fs.len() != spec.crush_factors.len() {
+            return Err(ctx.err(
+                v.span().start,
+                &field,
+                None,
+                format!(
+                    "{} factors, but crush_factors has {}; with zones = \"together\" every list must have the same length (or use zones = \"independent\")",
+                    fs.len(),
+                    spec.crush_factors.len()
+                ),
+            ));
+        }
+        zone_at.push((name.clone(), v.span().start));
         spec.zone_factors.push(ZoneFactors {
             zone: name.clone(),
-            factors: factors(v, &format!("design.zone_factors.{name}"))?,
+            factors: fs,
         });
     }
     if let Some(mc) = &d.monte_carlo {
         let m = mc.get_ref();
         if let Some(x) = &m.crush {
-            spec.monte_carlo.crush = dist(&ctx, x, "design.monte_carlo.crush", None)?;
+            spec.monte_carlo.crush = dist(ctx, x, "design.monte_carlo.crush", None)?;
         }
         if let Some(x) = &m.weight {
-            spec.monte_carlo.weight = dist(&ctx, x, "design.monte_carlo.weight", None)?;
+            spec.monte_carlo.weight = dist(ctx, x, "design.monte_carlo.weight", None)?;
         }
         if let Some(x) = &m.theta {
             spec.monte_carlo.theta_deg =
-                dist(&ctx, x, "design.monte_carlo.theta", Some(Quantity::Angle))?;
+                dist(ctx, x, "design.monte_carlo.theta", Some(Quantity::Angle))?;
         }
     }
+    // every check of DesignSpec::validate is made above at its key; this is a backstop
     spec.validate()
         .map_err(|e| ctx.err(table_at, "design", None, e.to_string()))?;
-    Ok(spec)
+    Ok((spec, zone_at))
 }
 
 /// A distribution: { dist = "normal", mean, sd, min, max }, { dist = "uniform", min, max } or
-/// { dist = "fixed", value }; numbers, or for `q` quantities with units (angles in deg).
+/// { dist = "fixed", value }; numbers (factors, which must stay positive), or for `q` quantities
+/// with units (angles in deg, which must stay within [0, 90] deg). Each error is at the key
+/// that is wrong.
 fn dist(
     ctx: &Ctx,
     x: &Spanned<RawDist>,
@@ -1651,31 +2403,44 @@ fn dist(
     use crate::design::Distribution;
     let r = x.get_ref();
     let at = x.span().start;
-    let val = |v: &Option<toml::Value>, n: &str| -> Result<Option<f64>, DeckError> {
+    let expected = match q {
+        Some(q) => q.expected().to_string(),
+        None => "a plain number (a factor, 1 = nominal)".to_string(),
+    };
+    let val = |v: &Option<Spanned<toml::Value>>, n: &str| -> Result<Option<f64>, DeckError> {
         let f = format!("{field}.{n}");
-        match (v, q) {
-            (None, _) => Ok(None),
-            (Some(toml::Value::Float(a)), None) => Ok(Some(*a)),
-            (Some(toml::Value::Integer(a)), None) => Ok(Some(*a as f64)),
-            (Some(toml::Value::String(s)), Some(q)) => {
+        let Some(v) = v else { return Ok(None) };
+        let shown = ctx.text(v.span());
+        let x = match (v.get_ref(), q) {
+            (toml::Value::Float(a), None) => *a,
+            (toml::Value::Integer(a), None) => *a as f64,
+            (toml::Value::String(s), Some(q)) => {
                 let si = parse_quantity(s, q)
-                    .map_err(|e| ctx.err(at, &f, Some(format!("\"{s}\"")), e.to_string()))?;
-                Ok(Some(if q == Quantity::Angle {
+                    .map_err(|e| ctx.err(v.span().start, &f, shown.clone(), e.to_string()))?;
+                if q == Quantity::Angle {
                     si.to_degrees()
                 } else {
                     si
-                }))
+                }
             }
-            (Some(other), _) => Err(ctx.err(
-                at,
+            (other, _) => {
+                return Err(ctx.err(
+                    v.span().start,
+                    &f,
+                    shown,
+                    format!("expected {expected}; found {}", a_type(other)),
+                ))
+            }
+        };
+        if !x.is_finite() {
+            return Err(ctx.err(
+                v.span().start,
                 &f,
-                Some(other.to_string()),
-                match q {
-                    Some(q) => format!("expected {}", q.expected()),
-                    None => "expected a plain number (a factor, 1 = nominal)".to_string(),
-                },
-            )),
+                shown,
+                format!("not a finite number; expected {expected}"),
+            ));
         }
+        Ok(Some(x))
     };
     let need = |v: Option<f64>, n: &str| {
         v.ok_or_else(|| {
@@ -1687,6 +2452,22 @@ fn dist(
             )
         })
     };
+    // an error at key `n` (at the distribution when the key is not written)
+    let bad = |n: &str, message: String| {
+        let v = match n {
+            "value" => &r.value,
+            "mean" => &r.mean,
+            "sd" => &r.sd,
+            "min" => &r.min,
+            _ => &r.max,
+        };
+        ctx.err(
+            v.as_ref().map_or(at, |v| v.span().start),
+            &format!("{field}.{n}"),
+            v.as_ref().and_then(|v| ctx.text(v.span())),
+            message,
+        )
+    };
     let d = match r.dist.get_ref().as_str() {
         "fixed" => Distribution::Fixed {
             value: need(val(&r.value, "value")?, "value")?,
@@ -1694,17 +2475,39 @@ fn dist(
         "normal" => {
             let mean = need(val(&r.mean, "mean")?, "mean")?;
             let sd = need(val(&r.sd, "sd")?, "sd")?;
-            Distribution::Normal {
-                mean,
-                sd,
-                min: val(&r.min, "min")?.unwrap_or(mean - 4.0 * sd),
-                max: val(&r.max, "max")?.unwrap_or(mean + 4.0 * sd),
+            if sd < 0.0 {
+                return Err(bad(
+                    "sd",
+                    "the standard deviation must not be negative".into(),
+                ));
             }
+            let min = val(&r.min, "min")?.unwrap_or(mean - 4.0 * sd);
+            let max = val(&r.max, "max")?.unwrap_or(mean + 4.0 * sd);
+            if mean < min {
+                return Err(bad(
+                    "min",
+                    format!("min = {min} is above the mean {mean}; expected min <= mean <= max"),
+                ));
+            }
+            if mean > max {
+                return Err(bad(
+                    "max",
+                    format!("max = {max} is below the mean {mean}; expected min <= mean <= max"),
+                ));
+            }
+            Distribution::Normal { mean, sd, min, max }
         }
-        "uniform" => Distribution::Uniform {
-            min: need(val(&r.min, "min")?, "min")?,
-            max: need(val(&r.max, "max")?, "max")?,
-        },
+        "uniform" => {
+            let min = need(val(&r.min, "min")?, "min")?;
+            let max = need(val(&r.max, "max")?, "max")?;
+            if min > max {
+                return Err(bad(
+                    "max",
+                    format!("max = {max} is below min = {min}; expected min <= max"),
+                ));
+            }
+            Distribution::Uniform { min, max }
+        }
         other => {
             return Err(ctx.err(
                 r.dist.span().start,
@@ -1714,6 +2517,42 @@ fn dist(
             ))
         }
     };
+    // the key that holds the smallest and the largest draw
+    let (lo_key, hi_key) = match d {
+        Distribution::Fixed { .. } => ("value", "value"),
+        Distribution::Normal { sd: 0.0, .. } => ("mean", "mean"),
+        _ => ("min", "max"),
+    };
+    match q {
+        None if d.lower() <= 0.0 => {
+            return Err(bad(
+                lo_key,
+                format!(
+                    "the factor can be drawn as low as {}; a crush or weight factor must stay positive: expected a smallest draw above 0",
+                    d.lower()
+                ),
+            ))
+        }
+        Some(_) if d.lower() < 0.0 => {
+            return Err(bad(
+                lo_key,
+                format!(
+                    "the drop angle can be drawn as low as {} deg; expected angles within [0, 90] deg",
+                    d.lower()
+                ),
+            ))
+        }
+        Some(_) if d.upper() > 90.0 => {
+            return Err(bad(
+                hi_key,
+                format!(
+                    "the drop angle can be drawn as high as {} deg; expected angles within [0, 90] deg",
+                    d.upper()
+                ),
+            ))
+        }
+        _ => {}
+    }
     d.validate(field)
         .map_err(|e| ctx.err(at, field, None, e.to_string()))?;
     Ok(d)
