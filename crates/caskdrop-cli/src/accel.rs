@@ -4,13 +4,14 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use crate::args;
+use anyhow::{Context, Result};
 use caskdrop::plot::{LinePlot, Series};
 use caskdrop::testdata::{
     analyze, read_csv, AccelReport, Accelerogram, AnalysisOptions, FilterSpec, ImportOptions,
     PulseMetrics,
 };
-use caskdrop::units::{parse_quantity, Quantity, G0};
+use caskdrop::units::G0;
 
 /// Largest number of points drawn per series (min/max per bucket keeps the peaks).
 const PLOT_POINTS: usize = 4000;
@@ -22,14 +23,15 @@ pub struct RecordArgs {
     /// (`time [ms], A1 [g], A2 [m/s2]`) or by --time-unit / --accel-unit
     pub file: PathBuf,
     /// Filter: cfc60, cfc180, cfc600, cfc1000, butter:ORDER:CUTOFF_HZ, or none
-    #[arg(long, default_value = "none")]
-    pub filter: String,
-    /// Length scale of the test article, model / full size (0.25 or 1/4 for quarter scale)
-    #[arg(long, default_value = "1")]
-    pub scale: String,
+    #[arg(long, default_value = "none", value_parser = |s: &str| s.parse::<FilterSpec>())]
+    pub filter: FilterSpec,
+    /// Length scale of the test article, model / full size, 0.001 to 10 (0.25 or 1/4 for quarter
+    /// scale)
+    #[arg(long, default_value = "1", value_parser = args::scale_ratio)]
+    pub scale: f64,
     /// Drop height, e.g. "9 m" or "30 ft": checks the velocity change against sqrt(2 g h)
-    #[arg(long)]
-    pub height: Option<String>,
+    #[arg(long, value_parser = args::height)]
+    pub height: Option<f64>,
     /// Unit of the time column when the header has none (s, ms, us)
     #[arg(long)]
     pub time_unit: Option<String>,
@@ -37,8 +39,8 @@ pub struct RecordArgs {
     #[arg(long)]
     pub accel_unit: Option<String>,
     /// Sensor axial position from the CG, NAME=POSITION (e.g. A1="+60 in"); repeatable
-    #[arg(long = "position", value_name = "NAME=POSITION")]
-    pub positions: Vec<String>,
+    #[arg(long = "position", value_name = "NAME=POSITION", value_parser = args::position)]
+    pub positions: Vec<(String, f64)>,
     /// Subtract g from the deceleration in the integrals (sensors along the vertical)
     #[arg(long)]
     pub subtract_g: bool,
@@ -47,27 +49,16 @@ pub struct RecordArgs {
 impl RecordArgs {
     /// Read the record and build the analysis options.
     pub fn load(&self) -> Result<(Accelerogram, AnalysisOptions)> {
-        let filter: FilterSpec = self.filter.parse()?;
-        let scale = parse_scale(&self.scale).with_context(|| format!("--scale {}", self.scale))?;
-        let drop_height = self
-            .height
-            .as_deref()
-            .map(|h| parse_quantity(h, Quantity::Length).with_context(|| format!("--height {h}")))
-            .transpose()?;
         let import = ImportOptions {
             time_unit: self.time_unit.clone(),
             accel_unit: self.accel_unit.clone(),
-            positions: self
-                .positions
-                .iter()
-                .map(|p| parse_position(p))
-                .collect::<Result<_>>()?,
+            positions: self.positions.clone(),
         };
         let rec = read_csv(&self.file, &import)?;
         let opts = AnalysisOptions {
-            filter,
-            scale,
-            drop_height,
+            filter: self.filter,
+            scale: self.scale,
+            drop_height: self.height,
             subtract_gravity: self.subtract_g,
         };
         Ok((rec, opts))
@@ -80,8 +71,8 @@ pub struct AccelArgs {
     #[command(flatten)]
     pub record: RecordArgs,
     /// Design limit for the full-size peak, e.g. "60 g" (flagged in the table, drawn in the plot)
-    #[arg(long)]
-    pub limit: Option<String>,
+    #[arg(long, value_parser = args::limit)]
+    pub limit: Option<f64>,
     /// Write the report as JSON (SI units) to this file
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -90,38 +81,9 @@ pub struct AccelArgs {
     pub svg: Option<PathBuf>,
 }
 
-/// Parse a scale `0.25` or `1/4`.
-fn parse_scale(s: &str) -> Result<f64> {
-    let v = match s.split_once('/') {
-        Some((a, b)) => {
-            let (a, b): (f64, f64) = (a.trim().parse()?, b.trim().parse()?);
-            a / b
-        }
-        None => s.trim().parse()?,
-    };
-    if !(v.is_finite() && v > 0.0) {
-        bail!("--scale {s}: must be a positive number such as 0.25 or 1/4");
-    }
-    Ok(v)
-}
-
-fn parse_position(s: &str) -> Result<(String, f64)> {
-    let (name, val) = s
-        .split_once('=')
-        .with_context(|| format!("--position {s}: expected NAME=POSITION, e.g. A1=\"+60 in\""))?;
-    let v = val.trim();
-    let x = parse_quantity(v.strip_prefix('+').unwrap_or(v), Quantity::Length)
-        .with_context(|| format!("--position {s}"))?;
-    Ok((name.trim().to_string(), x))
-}
-
 /// Run `caskdrop accel`.
 pub fn run(args: &AccelArgs) -> Result<()> {
-    let limit = args
-        .limit
-        .as_deref()
-        .map(|l| parse_quantity(l, Quantity::Acceleration).with_context(|| format!("--limit {l}")))
-        .transpose()?;
+    let limit = args.limit;
     let (rec, opts) = args.record.load()?;
     let (report, filtered) = analyze(&rec, &opts)?;
     print!("{}", table(&report, limit));

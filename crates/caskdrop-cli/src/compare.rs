@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use crate::args::{self, FrictionArg};
 use anyhow::{Context, Result};
 use caskdrop::deck::{builtin_example, load_deck};
 use caskdrop::pipeline::{run_drop, DropOptions};
@@ -23,7 +24,7 @@ pub struct CompareArgs {
     #[arg(long)]
     pub deck: Option<PathBuf>,
     /// Drop angle of the test, deg (0 = side, 90 = end)
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::theta)]
     pub theta: f64,
     /// Channel to compare (default: the CG fit when positions are known, else the first)
     #[arg(long)]
@@ -31,9 +32,9 @@ pub struct CompareArgs {
     /// Slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
     #[arg(long, value_enum, default_value = "paper")]
     pub model: crate::ModelArg,
-    /// Friction at the target: none, stick, mu=0.3
-    #[arg(long, default_value = "none")]
-    pub friction: String,
+    /// Friction at the target: none, stick, mu=0.3 (0 to 5)
+    #[arg(long, default_value = "none", value_parser = args::friction)]
+    pub friction: FrictionArg,
     /// Write the overlay of measured and predicted deceleration (full size) to this SVG file
     #[arg(long)]
     pub svg: Option<PathBuf>,
@@ -63,7 +64,7 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
     opts.drop_height = Some(tested.drop_height);
     let o = DropOptions {
         model: args.model.into(),
-        friction: crate::parse_friction(&args.friction)?,
+        friction: args.friction.0,
         ..DropOptions::default()
     };
     let (r, _) = run_drop(&tested, args.theta, &o)?;

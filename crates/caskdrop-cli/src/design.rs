@@ -2,8 +2,8 @@
 //! `caskdrop report` (the self-contained HTML report): argument parsing, progress bars and
 //! output files only; the work is in `caskdrop::design` and `caskdrop::report`.
 
-use crate::ModelArg;
-use anyhow::{bail, Context, Result};
+use crate::{args, ModelArg};
+use anyhow::{Context, Result};
 use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, HISTAR100_NAME};
 use caskdrop::design::tables::{
     attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
@@ -22,12 +22,12 @@ use std::path::{Path, PathBuf};
 /// The study options shared by `caskdrop design` and `caskdrop report`.
 #[derive(Args)]
 pub struct StudyArgs {
-    /// sweep step of the drop angle, deg (must divide 90)
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    /// sweep step of the drop angle, deg, 0.01 to 90 (must divide 90)
+    #[arg(long, default_value = "1", allow_hyphen_values = true, value_parser = args::theta_step)]
     pub theta_step: f64,
-    /// also run a Monte Carlo study of this many drops (distributions from the deck's
-    /// [design.monte_carlo] table)
-    #[arg(long)]
+    /// also run a Monte Carlo study of this many drops, 1 to 1000000 (distributions from the
+    /// deck's [design.monte_carlo] table)
+    #[arg(long, value_parser = args::samples)]
     pub samples: Option<usize>,
     /// seed of the Monte Carlo study (same seed, same result, on any number of threads)
     #[arg(long, default_value_t = 1)]
@@ -118,9 +118,6 @@ fn compute(
     let (step, samples, seed, model) = (a.theta_step, a.samples, a.seed, a.model);
     check_step(step)?;
     caskdrop::design::study::check_study(p, spec, step)?;
-    if samples == Some(0) {
-        bail!("--samples 0: expected at least 1 sample");
-    }
     let spin = if std::io::stderr().is_terminal() {
         ProgressBar::new_spinner()
     } else {

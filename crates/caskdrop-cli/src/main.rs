@@ -1,10 +1,11 @@
 //! `caskdrop`: the command-line tool over the caskdrop library. It parses arguments, calls one
 //! library function per subcommand and prints or writes what comes back.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use args::FrictionArg;
 use caskdrop::crush::{drop_angle, CrushCurve, CrushSettings};
 use caskdrop::deck::{builtin_example, load_deck, HISTAR100_NAME};
-use caskdrop::dynamics::{Friction, Model};
+use caskdrop::dynamics::Model;
 use caskdrop::package::{End, Package};
 use caskdrop::pipeline::{run_drop, DropOptions};
 use caskdrop::report::drop::drop_table;
@@ -14,6 +15,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 
 mod accel;
+mod args;
 mod compare;
 mod design;
 mod validate;
@@ -62,7 +64,7 @@ enum Command {
         /// input deck (TOML); the built-in example when omitted
         deck: Option<PathBuf>,
         /// build the replica at this scale (lengths s, masses s^3, inertia s^5)
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value = "1", value_parser = args::scale)]
         scale: f64,
     },
     /// Static force-crush curve of a limiter at a drop angle (paper section 4)
@@ -70,10 +72,10 @@ enum Command {
         /// input deck (TOML); the built-in example when omitted
         deck: Option<PathBuf>,
         /// drop angle: angle of the package axis with the target, deg (0 = side, 90 = end)
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::theta)]
         theta: f64,
         /// replica scale (e.g. 0.125 for the paper's 1/8-scale static tests)
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value = "1", value_parser = args::scale)]
         scale: f64,
         /// which limiter
         #[arg(long, value_enum, default_value = "top")]
@@ -81,11 +83,11 @@ enum Command {
         /// write every point of the curve to this CSV file
         #[arg(long)]
         csv: Option<PathBuf>,
-        /// print every n-th point (the CSV has all)
-        #[arg(long, default_value_t = 20)]
+        /// print every n-th point, 1 to 100000 (the CSV has all)
+        #[arg(long, default_value = "20", value_parser = args::every)]
         every: usize,
-        /// crush increments from 0 to the available crush
-        #[arg(long, default_value_t = 400)]
+        /// crush increments from 0 to the available crush, 2 to 100000
+        #[arg(long, default_value = "400", value_parser = args::steps)]
         steps: usize,
     },
     /// Simulate a 9 m drop at an angle: single impact or slapdown (paper section 6)
@@ -94,14 +96,15 @@ enum Command {
         deck: Option<PathBuf>,
         /// drop angle: angle of the package axis with the target, deg (0 = side, 90 = end);
         /// the top limiter strikes first
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::theta)]
         theta: f64,
         /// replica scale (e.g. 0.25 for the paper's quarter-scale drop tests)
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value = "1", value_parser = args::scale)]
         scale: f64,
-        /// friction at the target: none, stick (no-slip pivot, as the paper) or mu=0.3 (Coulomb)
-        #[arg(long, default_value = "none")]
-        friction: String,
+        /// friction at the target: none, stick (no-slip pivot, as the paper) or mu=0.3 (Coulomb,
+        /// 0 to 5)
+        #[arg(long, default_value = "none", value_parser = args::friction)]
+        friction: FrictionArg,
         /// slapdown model: paper (three-step, section 6) or planar (3-DOF rigid body)
         #[arg(long, value_enum, default_value = "paper")]
         model: ModelArg,
@@ -159,17 +162,6 @@ impl ModelArg {
     }
 }
 
-fn parse_friction(s: &str) -> Result<Friction> {
-    match s {
-        "none" => Ok(Friction::None),
-        "stick" => Ok(Friction::Stick),
-        _ => match s.strip_prefix("mu=").map(str::parse::<f64>) {
-            Some(Ok(mu)) if mu.is_finite() && mu >= 0.0 => Ok(Friction::Coulomb(mu)),
-            _ => bail!("--friction {s}: expected none, stick or mu=VALUE with a coefficient >= 0 (e.g. mu=0.3)"),
-        },
-    }
-}
-
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = run(cli) {
@@ -179,9 +171,6 @@ fn main() {
 }
 
 fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
-    if !(scale.is_finite() && scale > 0.0) {
-        bail!("--scale {scale}: expected a positive number (e.g. 0.25 for a quarter-scale model)");
-    }
     let (p, name) = match deck {
         Some(path) => (load_deck(path)?, path.display().to_string()),
         None => (builtin_example()?, HISTAR100_NAME.to_string()),
@@ -247,10 +236,9 @@ fn run(cli: Cli) -> Result<()> {
             paper_spin,
             out,
         } => {
-            let fr = parse_friction(&friction)?;
             let (p, _) = load(&deck, scale)?;
             let o = DropOptions {
-                friction: fr,
+                friction: friction.0,
                 model: model.into(),
                 paper_carry_spin: paper_spin,
                 ..DropOptions::default()

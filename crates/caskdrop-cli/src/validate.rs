@@ -1,6 +1,7 @@
 //! `caskdrop validate` and `caskdrop calibrate`: argument parsing and output only; the work is
 //! `caskdrop::validation`.
 
+use crate::args::{self, FrictionArg};
 use crate::ModelArg;
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
@@ -57,8 +58,9 @@ pub struct ModelOpts {
     #[arg(long, value_enum, default_value = "paper")]
     model: ModelArg,
     /// friction at the target (planar model): none, stick (no-slip pivot, as the paper) or mu=0.3
-    #[arg(long, default_value = "none")]
-    friction: String,
+    /// (0 to 5)
+    #[arg(long, default_value = "none", value_parser = args::friction)]
+    friction: FrictionArg,
     /// paper model: carry the primary impact's angular impulse into the rotation step (instead of
     /// the paper's literal d(phi)/dt = 0 at the start of step 2)
     #[arg(long)]
@@ -85,9 +87,9 @@ pub struct CalibrateArgs {
     /// cases fitted, comma-separated (default: all of Table 1, A,B,C,D1,D2)
     #[arg(long, value_delimiter = ',')]
     cases: Vec<String>,
-    /// weights of the quantities in the cost
-    #[arg(long, default_value = "decel=1,crush=1,duration=0.5")]
-    weights: String,
+    /// weights of the quantities in the cost (each >= 0)
+    #[arg(long, default_value = "decel=1,crush=1,duration=0.5", value_parser = Weights::parse)]
+    weights: Weights,
     /// tie a parameter to another: K=S makes zone K follow zone S (keeping their start ratio);
     /// repeatable
     #[arg(long)]
@@ -136,7 +138,7 @@ pub fn run_validate(a: &ValidateArgs) -> Result<()> {
     let tests = load_tests(&a.tests)?;
     let o = DropOptions {
         model: a.opts.model.into(),
-        friction: crate::parse_friction(&a.opts.friction)?,
+        friction: a.opts.friction.0,
         paper_carry_spin: a.opts.paper_spin,
         ..DropOptions::default()
     };
@@ -183,10 +185,10 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
     let spec = CalibrationSpec {
         fit: a.fit.clone(),
         ties: a.tie.clone(),
-        weights: Weights::parse(&a.weights)?,
+        weights: a.weights,
         cases: a.cases.clone(),
         model: a.opts.model.into(),
-        friction: crate::parse_friction(&a.opts.friction)?,
+        friction: a.opts.friction.0,
         paper_carry_spin: a.opts.paper_spin,
         accel_at: a.opts.accel_at.into(),
         ..CalibrationSpec::default()

@@ -147,10 +147,10 @@ fn design_tables_follow_the_units_and_the_monte_carlo_is_reproducible() {
 #[test]
 fn bad_input_is_refused() {
     for (args, expect) in [
-        (vec!["design", "--theta-step", "0"], "--theta-step 0"),
+        (vec!["design", "--theta-step", "0"], "'0' for '--theta-step"),
         (vec!["design", "--theta-step", "-2"], "positive"),
-        (vec!["design", "--theta-step", "7"], "whole number of steps"),
-        (vec!["design", "--samples", "0"], "--samples"),
+        (vec!["design", "--theta-step", "7"], "use e.g. 6 or 7.5 deg"),
+        (vec!["design", "--samples", "0"], "'0' for '--samples"),
         (
             vec!["design", "--out", "/proc/caskdrop-cannot-write"],
             "cannot create the output folder",
