@@ -4,8 +4,9 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use crate::args;
-use anyhow::{Context, Result};
+use crate::output::{self, status, Printer};
+use crate::{args, Outcome};
+use anyhow::Result;
 use caskdrop::plot::{LinePlot, Series};
 use caskdrop::testdata::{
     analyze, read_csv, AccelReport, Accelerogram, AnalysisOptions, FilterSpec, ImportOptions,
@@ -82,26 +83,26 @@ pub struct AccelArgs {
 }
 
 /// Run `caskdrop accel`.
-pub fn run(args: &AccelArgs) -> Result<()> {
+pub fn run(args: &AccelArgs) -> Result<Outcome> {
     let limit = args.limit;
     let (rec, opts) = args.record.load()?;
     let (report, filtered) = analyze(&rec, &opts)?;
-    print!("{}", table(&report, limit));
+    write!(Printer::Stdout, "{}", table(&report, limit))?;
     if let Some(path) = &args.json {
         let doc = serde_json::json!({
             "units": "SI: accelerations m/s^2, times s, lengths m, velocities m/s",
             "report": report,
         });
         std::fs::write(path, serde_json::to_string_pretty(&doc)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("JSON written to {}", path.display());
+            .map_err(|e| output::failed(path.display(), e))?;
+        status(&format!("JSON written to {}", path.display()));
     }
     if let Some(path) = &args.svg {
         std::fs::write(path, svg(&report, &filtered, limit)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("SVG written to {}", path.display());
+            .map_err(|e| output::failed(path.display(), e))?;
+        status(&format!("SVG written to {}", path.display()));
     }
-    Ok(())
+    Ok(Outcome::Done)
 }
 
 fn row(name: &str, pos: Option<f64>, m: &PulseMetrics, limit: Option<f64>) -> String {

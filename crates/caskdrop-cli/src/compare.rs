@@ -4,7 +4,9 @@
 use std::path::PathBuf;
 
 use crate::args::{self, FrictionArg};
-use anyhow::{Context, Result};
+use crate::output::{self, status, Printer};
+use crate::Outcome;
+use anyhow::Result;
 use caskdrop::deck::{builtin_example, load_deck};
 use caskdrop::pipeline::{run_drop, DropOptions};
 use caskdrop::plot::{LinePlot, Series};
@@ -44,7 +46,7 @@ pub struct CompareArgs {
 }
 
 /// Run `caskdrop compare`.
-pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
+pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
     let (rec, opts) = args.record.load()?;
     let full = match &args.deck {
         Some(p) => load_deck(p)?,
@@ -77,18 +79,17 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
     if let Some(n) = inferred_note(&full) {
         t.note(n);
     }
-    println!("{}", t.to_text());
+    writeln!(Printer::Stdout, "{}", t.to_text())?;
     if let Some(path) = &args.json {
         std::fs::write(path, serde_json::to_string_pretty(&c)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("JSON written to {}", path.display());
+            .map_err(|e| output::failed(path.display(), e))?;
+        status(&format!("JSON written to {}", path.display()));
     }
     if let Some(path) = &args.svg {
-        std::fs::write(path, overlay(&c)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("SVG written to {}", path.display());
+        std::fs::write(path, overlay(&c)?).map_err(|e| output::failed(path.display(), e))?;
+        status(&format!("SVG written to {}", path.display()));
     }
-    Ok(())
+    Ok(Outcome::Done)
 }
 
 /// Metrics side by side with the errors of the prediction against the measurement.

@@ -2,8 +2,9 @@
 //! `caskdrop report` (the self-contained HTML report): argument parsing, progress bars and
 //! output files only; the work is in `caskdrop::design` and `caskdrop::report`.
 
-use crate::{args, ModelArg};
-use anyhow::{Context, Result};
+use crate::output::{status, Printer};
+use crate::{args, output, ModelArg, Outcome};
+use anyhow::Result;
 use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, HISTAR100_NAME};
 use caskdrop::design::tables::{
     attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
@@ -15,9 +16,10 @@ use caskdrop::report::html::{report_html, ReportInput};
 use caskdrop::report::Table;
 use caskdrop::units::UnitSystem;
 use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The study options shared by `caskdrop design` and `caskdrop report`.
 #[derive(Args)]
@@ -78,27 +80,30 @@ fn load(deck: &Option<PathBuf>) -> Result<(Package, DesignSpec, String)> {
 
 /// Create the folder and prove it is writable, before any work.
 fn prepare_out(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
     let probe = dir.join(".caskdrop-write-test");
-    std::fs::write(&probe, b"")
-        .with_context(|| format!("the output folder {} is not writable", dir.display()))?;
+    std::fs::write(&probe, b"").map_err(|e| output::failed(probe.display(), e))?;
     std::fs::remove_file(&probe).ok();
     Ok(())
 }
 
-fn bar(total: usize, what: &str) -> ProgressBar {
+/// A progress bar on stderr when it is a terminal, counting `what` ("drops", "samples").
+fn bar(total: usize, msg: &str, what: &str) -> ProgressBar {
     let pb = if std::io::stderr().is_terminal() {
         ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr())
     } else {
         ProgressBar::hidden()
     };
+    let template = format!("{{msg:>12}} [{{bar:40}}] {{pos}}/{{len}} {what}, {{rate}} eta {{eta}}");
     pb.set_style(
-        ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} {per_sec} eta {eta}")
+        ProgressStyle::with_template(&template)
             .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0}/s", s.per_sec());
+            })
             .progress_chars("=> "),
     );
-    pb.set_message(what.to_string());
+    pb.set_message(msg.to_string());
     pb
 }
 
@@ -109,12 +114,17 @@ fn options(model: ModelArg) -> DropOptions {
     }
 }
 
+/// What [`compute`] returns: the study, its envelope, the Monte Carlo if asked and the number of
+/// envelope drops run (the design points and the slapdown-critical search).
+struct Computed {
+    study: Study,
+    env: Envelope,
+    mc: Option<McResult>,
+    drops_run: usize,
+}
+
 /// Validate, build the study (areas once), run the envelope and, if asked, the Monte Carlo.
-fn compute(
-    p: &Package,
-    spec: &DesignSpec,
-    a: &StudyArgs,
-) -> Result<(Study, Envelope, Option<McResult>)> {
+fn compute(p: &Package, spec: &DesignSpec, a: &StudyArgs) -> Result<Computed> {
     let (step, samples, seed, model) = (a.theta_step, a.samples, a.seed, a.model);
     check_step(step)?;
     caskdrop::design::study::check_study(p, spec, step)?;
@@ -127,23 +137,34 @@ fn compute(
     spin.enable_steady_tick(std::time::Duration::from_millis(120));
     let study = Study::new(p, spec, step, options(model))?;
     spin.finish_and_clear();
-    let pb = bar(study.planned_drops(), "envelope");
-    let env = study.envelope(&|n| pb.inc(n as u64));
+    // the total is the most drops the envelope may run: the design points plus the golden-section
+    // search for the slapdown-critical angle
+    let pb = bar(study.planned_drops(), "envelope", "drops");
+    let run = AtomicUsize::new(0);
+    let env = study.envelope(&|n| {
+        run.fetch_add(n, Ordering::Relaxed);
+        pb.inc(n as u64)
+    });
     pb.finish_and_clear();
     let mc = match samples {
         Some(n) => {
-            let pb = bar(n, "Monte Carlo");
+            let pb = bar(n, "Monte Carlo", "samples");
             let r = study.monte_carlo(n, seed, &|k| pb.inc(k as u64))?;
             pb.finish_and_clear();
             Some(r)
         }
         None => None,
     };
-    Ok((study, env, mc))
+    Ok(Computed {
+        study,
+        env,
+        mc,
+        drops_run: run.into_inner(),
+    })
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+    std::fs::write(path, text).map_err(|e| output::failed(path.display(), e))
 }
 
 /// Write a table as NAME.csv and NAME.json.
@@ -155,36 +176,51 @@ fn write_table(dir: &Path, name: &str, t: &Table) -> Result<()> {
     )
 }
 
+/// The verdict line, with the envelope's size.
+fn verdict_line(c: &Computed) -> String {
+    format!(
+        "VERDICT: {} ({} design points; {} drops run with the slapdown-critical search)",
+        if c.env.verdict.pass { "PASS" } else { "FAIL" },
+        c.env.points.len(),
+        c.drops_run
+    )
+}
+
+fn outcome(env: &Envelope) -> Outcome {
+    if env.verdict.pass {
+        Outcome::Done
+    } else {
+        Outcome::Fail
+    }
+}
+
 /// `caskdrop design`.
-pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<()> {
+pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
     let (p, spec, _) = load(&a.deck)?;
-    check_step(a.study.theta_step)?;
     if let Some(dir) = &a.out {
         prepare_out(dir)?;
     }
-    let (study, env, mc) = compute(&p, &spec, &a.study)?;
-    let gov = governing_table(&study, &env, u);
-    let tol = tolerance_table(&study, &env, u);
-    println!("{}", gov.to_text());
-    println!("{}", tol.to_text());
-    let att = governing_attachment(&study, &env)?;
-    let att_t = attachment_table(&study, &att, u);
-    println!("{}", att_t.to_text());
-    let mc_t = mc.as_ref().map(|r| monte_carlo_tables(&study, r, u));
-    for t in mc_t.iter().flatten() {
-        println!("{}", t.to_text());
+    let c = compute(&p, &spec, &a.study)?;
+    let (study, env) = (&c.study, &c.env);
+    let gov = governing_table(study, env, u);
+    let tol = tolerance_table(study, env, u);
+    let att = governing_attachment(study, env)?;
+    let att_t = attachment_table(study, &att, u);
+    let mc_t = c.mc.as_ref().map(|r| monte_carlo_tables(study, r, u));
+    let out = Printer::Stdout;
+    for t in [&gov, &tol, &att_t]
+        .into_iter()
+        .chain(mc_t.iter().flatten())
+    {
+        writeln!(out, "{}", t.to_text())?;
     }
-    println!(
-        "VERDICT: {} ({} drops)",
-        if env.verdict.pass { "PASS" } else { "FAIL" },
-        env.points.len()
-    );
+    writeln!(out, "{}", verdict_line(&c))?;
     if let Some(dir) = &a.out {
-        write_table(dir, "points", &points_table(&study, &env, u))?;
+        write_table(dir, "points", &points_table(study, env, u))?;
         write_table(dir, "governing", &gov)?;
         write_table(dir, "tolerance", &tol)?;
         write_table(dir, "attachment", &att_t)?;
-        if let (Some(ts), Some(r)) = (&mc_t, &mc) {
+        if let (Some(ts), Some(r)) = (&mc_t, &c.mc) {
             write_table(dir, "monte_carlo", &ts[0])?;
             write_table(dir, "exceedance", &ts[1])?;
             write(
@@ -192,23 +228,27 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<()> {
                 &serde_json::to_string(&r.samples)?,
             )?;
         }
-        write(&dir.join("envelope.json"), &serde_json::to_string(&env)?)?;
-        println!(
+        write(&dir.join("envelope.json"), &serde_json::to_string(env)?)?;
+        status(&format!(
             "wrote {}: points, governing, tolerance, attachment{} (.csv, .json), envelope.json (SI)",
             dir.display(),
-            if mc.is_some() { ", monte_carlo, exceedance" } else { "" }
-        );
+            if c.mc.is_some() {
+                ", monte_carlo, exceedance"
+            } else {
+                ""
+            }
+        ));
     }
-    Ok(())
+    Ok(outcome(env))
 }
 
 /// `caskdrop report`.
-pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<()> {
+pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcome> {
     let (p, spec, source) = load(&a.deck)?;
-    check_step(a.study.theta_step)?;
     prepare_out(&a.out)?;
-    let (study, env, mc) = compute(&p, &spec, &a.study)?;
-    let att = governing_attachment(&study, &env)?;
+    let c = compute(&p, &spec, &a.study)?;
+    let (study, env) = (&c.study, &c.env);
+    let att = governing_attachment(study, env)?;
     // Table 1 of the paper against this deck (it needs the deck's geometry to fit the tests'
     // angles; otherwise the report says why it has no validation table)
     let validation = caskdrop::validation::tests_file::TestsFile::builtin()
@@ -217,13 +257,13 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<()> {
         })
         .map(|r| vec![r.table()]);
     if let Err(e) = &validation {
-        eprintln!("note: no validation table in the report: {e}");
+        status(&format!("note: no validation table in the report: {e}"));
     }
     let input = ReportInput {
-        study: &study,
-        envelope: &env,
+        study,
+        envelope: env,
         attachment: &att,
-        monte_carlo: mc.as_ref(),
+        monte_carlo: c.mc.as_ref(),
         validation: validation.as_ref().ok().map(Vec::as_slice),
         source: &source,
         command,
@@ -238,14 +278,13 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<()> {
     for (name, svg) in &report.plots {
         write(&a.out.join(format!("{name}.svg")), svg)?;
     }
-    write(&a.out.join("envelope.json"), &serde_json::to_string(&env)?)?;
-    println!(
-        "VERDICT: {} ({} drops); wrote {}: report.html, {} tables (.csv, .json), {} plots (.svg)",
-        if env.verdict.pass { "PASS" } else { "FAIL" },
-        env.points.len(),
+    write(&a.out.join("envelope.json"), &serde_json::to_string(env)?)?;
+    writeln!(Printer::Stdout, "{}", verdict_line(&c))?;
+    status(&format!(
+        "wrote {}: report.html, {} tables (.csv, .json), {} plots (.svg)",
         a.out.display(),
         report.tables.len(),
         report.plots.len()
-    );
-    Ok(())
+    ));
+    Ok(outcome(env))
 }

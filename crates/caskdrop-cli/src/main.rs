@@ -1,24 +1,46 @@
 //! `caskdrop`: the command-line tool over the caskdrop library. It parses arguments, calls one
-//! library function per subcommand and prints or writes what comes back.
+//! library function per subcommand and prints or writes what comes back: data on stdout, status
+//! and progress on stderr.
+//!
+//! Exit codes: 0 ran (PASS or no verdict), 1 ran and a verdict is FAIL (or a drop did not finish,
+//! or a calibration is rejected), 2 usage or input error, 3 an output could not be written.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use args::FrictionArg;
 use caskdrop::crush::{drop_angle, CrushCurve, CrushSettings};
 use caskdrop::deck::{builtin_example, load_deck, HISTAR100_NAME};
-use caskdrop::dynamics::Model;
+use caskdrop::dynamics::{EndReason, Model};
 use caskdrop::package::{End, Package};
 use caskdrop::pipeline::{run_drop, DropOptions};
 use caskdrop::report::drop::drop_table;
 use caskdrop::report::fd::{check_tables, fd_table};
 use caskdrop::units::UnitSystem;
 use clap::{Parser, Subcommand, ValueEnum};
+use output::{status, Printer};
 use std::path::{Path, PathBuf};
 
 mod accel;
 mod args;
 mod compare;
 mod design;
+mod output;
 mod validate;
+
+/// Exit code: the run finished and a verdict is FAIL (see the README, "Exit codes").
+const EXIT_FAIL: i32 = 1;
+/// Exit code: a usage or input error (clap's own usage errors exit 2 too).
+const EXIT_INPUT: i32 = 2;
+/// Exit code: an output (a file or stdout) could not be written.
+const EXIT_OUTPUT: i32 = 3;
+
+/// How a command that ran ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// PASS, or no verdict (exit 0)
+    Done,
+    /// a verdict is FAIL, a drop did not finish or a calibration is rejected (exit 1)
+    Fail,
+}
 
 #[derive(Parser)]
 #[command(
@@ -164,10 +186,19 @@ impl ModelArg {
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
-        eprintln!("error: {e:#}");
-        std::process::exit(2);
-    }
+    let code = match run(cli).and_then(|o| Printer::Stdout.flush().map(|()| o)) {
+        Ok(Outcome::Done) => 0,
+        Ok(Outcome::Fail) => EXIT_FAIL,
+        Err(e) => {
+            status(&format!("error: {e:#}"));
+            if output::is_output_failure(&e) {
+                EXIT_OUTPUT
+            } else {
+                EXIT_INPUT
+            }
+        }
+    };
+    std::process::exit(code);
 }
 
 fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
@@ -178,27 +209,28 @@ fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
     Ok((if scale == 1.0 { p } else { p.scaled(scale) }, name))
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+fn write(path: &Path, text: &[u8]) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| output::failed(path.display(), e))
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli) -> Result<Outcome> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
-        Command::Accel(a) => accel::run(&a)?,
-        Command::Compare(a) => compare::run(&a, u)?,
-        Command::Validate(a) => validate::run_validate(&a)?,
-        Command::Calibrate(a) => validate::run_calibrate(&a)?,
-        Command::Design(a) => design::run_design(&a, u)?,
+        Command::Accel(a) => accel::run(&a),
+        Command::Compare(a) => compare::run(&a, u),
+        Command::Validate(a) => validate::run_validate(&a),
+        Command::Calibrate(a) => validate::run_calibrate(&a),
+        Command::Design(a) => design::run_design(&a, u),
         Command::Report(a) => {
             let cmd: Vec<String> = std::env::args().collect();
-            design::run_report(&a, u, &cmd.join(" "))?
+            design::run_report(&a, u, &cmd.join(" "))
         }
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {
-                println!("{}", t.to_text());
+                writeln!(Printer::Stdout, "{}", t.to_text())?;
             }
+            Ok(Outcome::Done)
         }
         Command::Fd {
             deck,
@@ -220,12 +252,16 @@ fn run(cli: Cli) -> Result<()> {
                 ..CrushSettings::default()
             };
             let c = CrushCurve::compute(&p.limiter(end).geometry, &p.materials, th, settings)?;
-            let t = fd_table(&p, end, &c, u, every);
-            println!("{}", t.to_text());
-            if let Some(path) = csv {
-                write(&path, &fd_table(&p, end, &c, u, 1).to_csv())?;
-                println!("wrote {}", path.display());
+            writeln!(
+                Printer::Stdout,
+                "{}",
+                fd_table(&p, end, &c, u, every).to_text()
+            )?;
+            if let Some(path) = &csv {
+                write(path, fd_table(&p, end, &c, u, 1).to_csv().as_bytes())?;
+                status(&format!("wrote {}", path.display()));
             }
+            Ok(Outcome::Done)
         }
         Command::Drop {
             deck,
@@ -246,23 +282,29 @@ fn run(cli: Cli) -> Result<()> {
             let (r, tables) = run_drop(&p, theta, &o)?;
             let what = format!("{:?} model, friction {friction}", r.kind).to_lowercase();
             let t = drop_table(&p, theta, &r, &tables, u, &what);
-            println!("{}", t.to_text());
-            if let Some(dir) = out {
-                std::fs::create_dir_all(&dir)
-                    .with_context(|| format!("cannot create {}", dir.display()))?;
-                let hist = dir.join("history.csv");
-                let file = std::fs::File::create(&hist)
-                    .with_context(|| format!("cannot write {}", hist.display()))?;
-                r.to_csv(std::io::BufWriter::new(file))
-                    .with_context(|| format!("cannot write {}", hist.display()))?;
-                write(&dir.join("summary.csv"), &t.to_csv())?;
+            writeln!(Printer::Stdout, "{}", t.to_text())?;
+            if let Some(dir) = &out {
+                std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
+                let mut hist = Vec::new();
+                r.to_csv(&mut hist)?;
+                write(&dir.join("history.csv"), &hist)?;
+                write(&dir.join("summary.csv"), t.to_csv().as_bytes())?;
                 write(
                     &dir.join("summary.json"),
-                    &serde_json::to_string_pretty(&r.impacts)?,
+                    serde_json::to_string_pretty(&r.impacts)?.as_bytes(),
                 )?;
-                println!("wrote {}, summary.csv, summary.json", hist.display());
+                status(&format!(
+                    "wrote {}: history.csv, summary.csv, summary.json",
+                    dir.display()
+                ));
             }
+            // the table's verdict: bottoming or a peak over the limit; a run cut by the time
+            // limit did not finish
+            let limit = p.acceptance.peak_g;
+            let fail = r.impacts.iter().any(|i| {
+                i.bottoming.is_some() || i.peak_g > limit || i.end == EndReason::TimeLimit
+            });
+            Ok(if fail { Outcome::Fail } else { Outcome::Done })
         }
     }
-    Ok(())
 }

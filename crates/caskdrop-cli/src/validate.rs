@@ -2,7 +2,8 @@
 //! `caskdrop::validation`.
 
 use crate::args::{self, FrictionArg};
-use crate::ModelArg;
+use crate::output::{self, status, Printer};
+use crate::{ModelArg, Outcome};
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
 use caskdrop::package::Package;
@@ -129,11 +130,11 @@ fn load_tests(tests: &Option<PathBuf>) -> Result<TestsFile> {
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+    std::fs::write(path, text).map_err(|e| output::failed(path.display(), e))
 }
 
 /// Run `caskdrop validate`.
-pub fn run_validate(a: &ValidateArgs) -> Result<()> {
+pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
     let (p, _, _) = load_deck_text(&a.deck)?;
     let tests = load_tests(&a.tests)?;
     let o = DropOptions {
@@ -144,16 +145,17 @@ pub fn run_validate(a: &ValidateArgs) -> Result<()> {
     };
     let rep = validate_at(&p, &tests, &o, a.opts.accel_at.into())?;
     let t = rep.table();
-    println!("{}", t.to_text());
     let sim = if a.similitude {
-        let (rows, st) = similitude_at(&p, &tests, &o, a.opts.accel_at.into())?;
-        println!("{}", st.to_text());
-        Some((rows, st))
+        Some(similitude_at(&p, &tests, &o, a.opts.accel_at.into())?)
     } else {
         None
     };
+    writeln!(Printer::Stdout, "{}", t.to_text())?;
+    if let Some((_, st)) = &sim {
+        writeln!(Printer::Stdout, "{}", st.to_text())?;
+    }
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
         write(&dir.join("validation.csv"), &t.to_csv())?;
         let mut md = t.to_markdown();
         md.push('\n');
@@ -170,16 +172,22 @@ pub fn run_validate(a: &ValidateArgs) -> Result<()> {
             &dir.join("validation.json"),
             &serde_json::to_string_pretty(&json)?,
         )?;
-        println!(
-            "wrote {}/validation.csv, validation.json, validation.md",
-            dir.display()
-        );
+        let d = dir;
+        status(&format!(
+            "wrote {}: validation.csv, validation.json, validation.md{}",
+            d.display(),
+            if sim.is_some() {
+                ", similitude.csv"
+            } else {
+                ""
+            }
+        ));
     }
-    Ok(())
+    Ok(Outcome::Done)
 }
 
 /// Run `caskdrop calibrate`.
-pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
+pub fn run_calibrate(a: &CalibrateArgs) -> Result<Outcome> {
     let (p, src, name) = load_deck_text(&Some(a.deck.clone()))?;
     let tests = load_tests(&a.tests)?;
     let spec = CalibrationSpec {
@@ -202,69 +210,98 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         rep.after.table_titled("Table 1 after calibration"),
     ];
     for t in &tables {
-        println!("{}", t.to_text());
+        writeln!(Printer::Stdout, "{}", t.to_text())?;
     }
     if let Some(dir) = &a.report {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
         let md: Vec<String> = tables.iter().map(|t| t.to_markdown()).collect();
         write(&dir.join("calibration.md"), &md.join("\n"))?;
         write(
             &dir.join("calibration.json"),
             &serde_json::to_string_pretty(&rep)?,
         )?;
-        println!("wrote {}/calibration.md, calibration.json", dir.display());
+        status(&format!(
+            "wrote {}: calibration.md, calibration.json",
+            dir.display()
+        ));
     }
-    rep.check()?;
-    if let Some(out) = &a.out {
-        let cmd: Vec<String> = std::env::args()
-            .enumerate()
-            .map(|(i, s)| if i == 0 { "caskdrop".to_string() } else { s })
-            .collect();
-        let extra = format!(
-            "{}{}",
-            if a.opts.paper_spin {
-                " --paper-spin"
+    let rejected = rep.check().err();
+    if let (Some(out), None) = (&a.out, &rejected) {
+        let text = deck_text(a, &rep, &src, &name, out)?;
+        write(out, &text)?;
+    }
+    if let Some(e) = rejected {
+        status(&format!(
+            "FAIL: calibration rejected: {e}{}",
+            if a.out.is_some() {
+                "; the calibrated deck is not written"
             } else {
                 ""
-            },
-            match a.opts.accel_at {
-                AccelAtArg::Cg => "",
-                AccelAtArg::ImpactEnd => " --accel-at impact-end",
             }
-        );
-        let mut header = vec![
-            format!("Calibrated from {name} by: {}", cmd.join(" ")),
-            format!(
-                "Fitted with the {m} slapdown model, friction {f}{extra}; compare with: caskdrop validate {} --model {m} --friction {f}{extra}",
-                out.display(),
-                f = a.opts.friction,
-                m = a.opts.model.name()
-            ),
-            "Fitted values (the rest of the deck is unchanged):".to_string(),
-        ];
-        for q in &rep.params {
-            header.push(format!(
-                "  {} = {:.6} {} (start {:.6})",
-                q.name, q.value, q.unit, q.initial
-            ));
-        }
-        for (fo, le, r) in &rep.ties {
-            header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
-        }
-        let text = calibrated_deck(&src, &rep.values, &header)?;
-        // the written deck must parse and carry the fitted values
-        let back = parse_deck(&text, &out.display().to_string(), out.parent())?;
-        for (q, v) in &rep.values {
-            let got = q.get(&back);
-            if (got - v).abs() > 1e-5 * v.abs() {
-                bail!(
-                    "internal: the written deck has {} = {got}, the fit {v}",
-                    q.name
-                );
-            }
-        }
-        write(out, &text)?;
-        println!("wrote {}", out.display());
+        ));
+        return Ok(Outcome::Fail);
     }
-    Ok(())
+    if let Some(path) = &a.out {
+        status(&format!("wrote {}", path.display()));
+    }
+    Ok(Outcome::Done)
+}
+
+/// The calibrated deck: the input's text with the fitted values and a header saying how it was
+/// made; checked to parse back to the fitted values.
+fn deck_text(
+    a: &CalibrateArgs,
+    rep: &caskdrop::validation::calibrate::CalibrationReport,
+    src: &str,
+    name: &str,
+    out: &Path,
+) -> Result<String> {
+    let cmd: Vec<String> = std::env::args()
+        .enumerate()
+        .map(|(i, s)| if i == 0 { "caskdrop".to_string() } else { s })
+        .collect();
+    let extra = format!(
+        "{}{}",
+        if a.opts.paper_spin {
+            " --paper-spin"
+        } else {
+            ""
+        },
+        match a.opts.accel_at {
+            AccelAtArg::Cg => "",
+            AccelAtArg::ImpactEnd => " --accel-at impact-end",
+        }
+    );
+    let shown = out.display().to_string();
+    let mut header = vec![
+        format!("Calibrated from {name} by: {}", cmd.join(" ")),
+        format!(
+            "Fitted with the {m} slapdown model, friction {f}{extra}; compare with: caskdrop validate {shown} --model {m} --friction {f}{extra}",
+            f = a.opts.friction,
+            m = a.opts.model.name()
+        ),
+        "Fitted values (the rest of the deck is unchanged):".to_string(),
+    ];
+    for q in &rep.params {
+        header.push(format!(
+            "  {} = {:.6} {} (start {:.6})",
+            q.name, q.value, q.unit, q.initial
+        ));
+    }
+    for (fo, le, r) in &rep.ties {
+        header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
+    }
+    let text = calibrated_deck(src, &rep.values, &header)?;
+    // the written deck must parse and carry the fitted values
+    let back = parse_deck(&text, &shown, out.parent())?;
+    for (q, v) in &rep.values {
+        let got = q.get(&back);
+        if (got - v).abs() > 1e-5 * v.abs() {
+            bail!(
+                "internal: the written deck has {} = {got}, the fit {v}",
+                q.name
+            );
+        }
+    }
+    Ok(text)
 }

@@ -69,7 +69,9 @@ fn fd_writes_a_csv() {
     let csv = dir.join("fd.csv");
     let o = caskdrop(&["fd", "--theta", "67.5", "--csv", csv.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains(&format!("wrote {}", csv.display())));
+    // the status line goes to stderr, the table alone to stdout
+    assert!(stderr(&o).contains(&format!("wrote {}", csv.display())));
+    assert!(!stdout(&o).contains("wrote"));
     let text = std::fs::read_to_string(&csv).unwrap();
     let notes: Vec<&str> = text.lines().filter(|l| l.starts_with('#')).collect();
     let mut rows = text.lines().filter(|l| !l.starts_with('#'));
@@ -139,7 +141,7 @@ fn a_bad_deck_names_file_and_line() {
     std::fs::write(&path, &src).unwrap();
     let line = src[..src.find("cg = ").unwrap()].matches('\n').count() + 1;
     let o = caskdrop(&["check", path.to_str().unwrap()]);
-    assert!(!o.status.success());
+    assert_eq!(o.status.code(), Some(2), "an input error");
     let err = stderr(&o);
     assert!(
         err.contains(&format!(

@@ -52,7 +52,9 @@ fn slapdown_reports_both_impacts_and_the_secondary_contact() {
         "--units",
         "si",
     ]);
-    assert_eq!(code, 0, "{err}");
+    // the secondary impact is over the 60 g limit: the verdict is FAIL, exit code 1
+    assert_eq!(code, 1, "{err}");
+    assert!(out.contains("FAIL: peak g over the limit"), "{out}");
     assert!(
         out.contains("primary") && out.contains("secondary"),
         "{out}"

@@ -38,7 +38,14 @@ fn report_writes_a_self_contained_page_and_every_table() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // the built-in example fails its envelope: exit code 1, the report written all the same
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("VERDICT: FAIL"));
     let html = read(&out.join("report.html"));
     // five plots, each inline; no external resource (no src/href to a network or a file)
     assert_eq!(html.matches("<figure class=\"plot\"").count(), 5);
@@ -128,7 +135,12 @@ fn design_tables_follow_the_units_and_the_monte_carlo_is_reproducible() {
             .arg(d)
             .output()
             .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            o.status.code(),
+            Some(1),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         let stdout = String::from_utf8_lossy(&o.stdout);
         assert!(stdout.contains("VERDICT: FAIL"), "{stdout}");
     }
@@ -146,23 +158,34 @@ fn design_tables_follow_the_units_and_the_monte_carlo_is_reproducible() {
 
 #[test]
 fn bad_input_is_refused() {
-    for (args, expect) in [
-        (vec!["design", "--theta-step", "0"], "'0' for '--theta-step"),
-        (vec!["design", "--theta-step", "-2"], "positive"),
-        (vec!["design", "--theta-step", "7"], "use e.g. 6 or 7.5 deg"),
-        (vec!["design", "--samples", "0"], "'0' for '--samples"),
+    // usage errors exit 2, an output folder that cannot be made 3
+    for (args, expect, code) in [
+        (
+            vec!["design", "--theta-step", "0"],
+            "'0' for '--theta-step",
+            2,
+        ),
+        (vec!["design", "--theta-step", "-2"], "positive", 2),
+        (
+            vec!["design", "--theta-step", "7"],
+            "use e.g. 6 or 7.5 deg",
+            2,
+        ),
+        (vec!["design", "--samples", "0"], "'0' for '--samples", 2),
         (
             vec!["design", "--out", "/proc/caskdrop-cannot-write"],
             "cannot create the output folder",
+            3,
         ),
         (
             vec!["report", "--out", "/proc/caskdrop-cannot-write"],
             "cannot create the output folder",
+            3,
         ),
     ] {
         let o = bin().args(&args).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success(), "{args:?} succeeded");
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
         assert!(err.contains(expect), "{args:?}: {err}");
         // refused before the sweep: nothing of the envelope was printed
         assert!(
