@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use crate::output::{self, status, Printer};
+use crate::output::{self, status, FileOut, Plan};
 use crate::{args, Outcome};
 use anyhow::Result;
 use caskdrop::plot::{LinePlot, Series};
@@ -74,33 +74,40 @@ pub struct AccelArgs {
     /// Design limit for the full-size peak, e.g. "60 g" (flagged in the table, drawn in the plot)
     #[arg(long, value_parser = args::limit)]
     pub limit: Option<f64>,
-    /// Write the report as JSON (SI units) to this file
-    #[arg(long)]
-    pub json: Option<PathBuf>,
-    /// Write an SVG plot of the filtered channels (full size) to this file
-    #[arg(long)]
-    pub svg: Option<PathBuf>,
+    /// Write the report as JSON (SI units) to this file (- for stdout: the table then goes to
+    /// stderr)
+    #[arg(long, value_parser = output::file_arg())]
+    pub json: Option<FileOut>,
+    /// Write an SVG plot of the filtered channels (full size) to this file (- for stdout)
+    #[arg(long, value_parser = output::file_arg())]
+    pub svg: Option<FileOut>,
 }
 
 /// Run `caskdrop accel`.
 pub fn run(args: &AccelArgs) -> Result<Outcome> {
+    let text = Plan::default()
+        .input("record", Some(&args.record.file))
+        .file("--json", args.json.as_ref())
+        .file("--svg", args.svg.as_ref())
+        .check()?;
     let limit = args.limit;
     let (rec, opts) = args.record.load()?;
     let (report, filtered) = analyze(&rec, &opts)?;
-    write!(Printer::Stdout, "{}", table(&report, limit))?;
-    if let Some(path) = &args.json {
+    if let Some(o) = &args.json {
         let doc = serde_json::json!({
             "units": "SI: accelerations m/s^2, times s, lengths m, velocities m/s",
             "report": report,
         });
-        std::fs::write(path, serde_json::to_string_pretty(&doc)?)
-            .map_err(|e| output::failed(path.display(), e))?;
-        status(&format!("JSON written to {}", path.display()));
+        o.write(serde_json::to_string_pretty(&doc)?.as_bytes())?;
     }
-    if let Some(path) = &args.svg {
-        std::fs::write(path, svg(&report, &filtered, limit)?)
-            .map_err(|e| output::failed(path.display(), e))?;
-        status(&format!("SVG written to {}", path.display()));
+    if let Some(o) = &args.svg {
+        o.write(svg(&report, &filtered, limit)?.as_bytes())?;
+    }
+    write!(text, "{}", table(&report, limit))?;
+    for (what, o) in [("JSON", &args.json), ("SVG", &args.svg)] {
+        if let Some(FileOut::File(p)) = o {
+            status(&format!("{what} written to {}", p.display()));
+        }
     }
     Ok(Outcome::Done)
 }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use crate::args::{self, FrictionArg};
-use crate::output::{self, status, Printer};
+use crate::output::{self, status, FileOut, Plan};
 use crate::Outcome;
 use anyhow::Result;
 use caskdrop::deck::{builtin_example, load_deck};
@@ -37,16 +37,23 @@ pub struct CompareArgs {
     /// Friction at the target: none, stick, mu=0.3 (0 to 5)
     #[arg(long, default_value = "none", value_parser = args::friction)]
     pub friction: FrictionArg,
-    /// Write the overlay of measured and predicted deceleration (full size) to this SVG file
-    #[arg(long)]
-    pub svg: Option<PathBuf>,
-    /// Write the comparison as JSON (SI units) to this file
-    #[arg(long)]
-    pub json: Option<PathBuf>,
+    /// Write the overlay of measured and predicted deceleration (full size) to this SVG file (-
+    /// for stdout: the table then goes to stderr)
+    #[arg(long, value_parser = output::file_arg())]
+    pub svg: Option<FileOut>,
+    /// Write the comparison as JSON (SI units) to this file (- for stdout)
+    #[arg(long, value_parser = output::file_arg())]
+    pub json: Option<FileOut>,
 }
 
 /// Run `caskdrop compare`.
 pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
+    let text = Plan::default()
+        .input("record", Some(&args.record.file))
+        .input("--deck", args.deck.as_deref())
+        .file("--svg", args.svg.as_ref())
+        .file("--json", args.json.as_ref())
+        .check()?;
     let (rec, opts) = args.record.load()?;
     let full = match &args.deck {
         Some(p) => load_deck(p)?,
@@ -79,15 +86,17 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
     if let Some(n) = inferred_note(&full) {
         t.note(n);
     }
-    writeln!(Printer::Stdout, "{}", t.to_text())?;
-    if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&c)?)
-            .map_err(|e| output::failed(path.display(), e))?;
-        status(&format!("JSON written to {}", path.display()));
+    if let Some(o) = &args.json {
+        o.write(serde_json::to_string_pretty(&c)?.as_bytes())?;
     }
-    if let Some(path) = &args.svg {
-        std::fs::write(path, overlay(&c)?).map_err(|e| output::failed(path.display(), e))?;
-        status(&format!("SVG written to {}", path.display()));
+    if let Some(o) = &args.svg {
+        o.write(overlay(&c)?.as_bytes())?;
+    }
+    writeln!(text, "{}", t.to_text())?;
+    for (what, o) in [("JSON", &args.json), ("SVG", &args.svg)] {
+        if let Some(FileOut::File(p)) = o {
+            status(&format!("{what} written to {}", p.display()));
+        }
     }
     Ok(Outcome::Done)
 }

@@ -2,7 +2,7 @@
 //! `caskdrop report` (the self-contained HTML report): argument parsing, progress bars and
 //! output files only; the work is in `caskdrop::design` and `caskdrop::report`.
 
-use crate::output::{status, Printer};
+use crate::output::{status, OutDir, Plan, Printer};
 use crate::{args, output, ModelArg, Outcome};
 use anyhow::Result;
 use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, HISTAR100_NAME};
@@ -18,7 +18,7 @@ use caskdrop::units::UnitSystem;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The study options shared by `caskdrop design` and `caskdrop report`.
@@ -44,8 +44,8 @@ pub struct StudyArgs {
 pub struct DesignArgs {
     /// input deck (TOML); the built-in example when omitted
     pub deck: Option<PathBuf>,
-    /// write every table (CSV and JSON) and envelope.json here
-    #[arg(long)]
+    /// write every table (CSV and JSON) and envelope.json to this folder (replaced as a whole)
+    #[arg(long, value_parser = output::dir_arg())]
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub study: StudyArgs,
@@ -56,8 +56,9 @@ pub struct DesignArgs {
 pub struct ReportArgs {
     /// input deck (TOML); the built-in example when omitted
     pub deck: Option<PathBuf>,
-    /// output folder: report.html, every table as CSV and JSON, every plot as SVG
-    #[arg(long)]
+    /// output folder (replaced as a whole): report.html, every table as CSV and JSON, every plot
+    /// as SVG
+    #[arg(long, value_parser = output::dir_arg())]
     pub out: PathBuf,
     #[command(flatten)]
     pub study: StudyArgs,
@@ -76,15 +77,6 @@ fn load(deck: &Option<PathBuf>) -> Result<(Package, DesignSpec, String)> {
             HISTAR100_NAME.to_string(),
         ),
     })
-}
-
-/// Create the folder and prove it is writable, before any work.
-fn prepare_out(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
-    let probe = dir.join(".caskdrop-write-test");
-    std::fs::write(&probe, b"").map_err(|e| output::failed(probe.display(), e))?;
-    std::fs::remove_file(&probe).ok();
-    Ok(())
 }
 
 /// A progress bar on stderr when it is a terminal, counting `what` ("drops", "samples").
@@ -163,16 +155,12 @@ fn compute(p: &Package, spec: &DesignSpec, a: &StudyArgs) -> Result<Computed> {
     })
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| output::failed(path.display(), e))
-}
-
 /// Write a table as NAME.csv and NAME.json.
-fn write_table(dir: &Path, name: &str, t: &Table) -> Result<()> {
-    write(&dir.join(format!("{name}.csv")), &t.to_csv())?;
-    write(
-        &dir.join(format!("{name}.json")),
-        &serde_json::to_string_pretty(t)?,
+fn write_table(dir: &OutDir, name: &str, t: &Table) -> Result<()> {
+    dir.write(&format!("{name}.csv"), t.to_csv().as_bytes())?;
+    dir.write(
+        &format!("{name}.json"),
+        serde_json::to_string_pretty(t)?.as_bytes(),
     )
 }
 
@@ -196,10 +184,12 @@ fn outcome(env: &Envelope) -> Outcome {
 
 /// `caskdrop design`.
 pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
+    Plan::default()
+        .input("deck", a.deck.as_deref())
+        .folder("--out", a.out.as_deref())
+        .check()?;
     let (p, spec, _) = load(&a.deck)?;
-    if let Some(dir) = &a.out {
-        prepare_out(dir)?;
-    }
+    let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
     let c = compute(&p, &spec, &a.study)?;
     let (study, env) = (&c.study, &c.env);
     let gov = governing_table(study, env, u);
@@ -207,6 +197,22 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
     let att = governing_attachment(study, env)?;
     let att_t = attachment_table(study, &att, u);
     let mc_t = c.mc.as_ref().map(|r| monte_carlo_tables(study, r, u));
+    if let Some(dir) = dir {
+        write_table(&dir, "points", &points_table(study, env, u))?;
+        write_table(&dir, "governing", &gov)?;
+        write_table(&dir, "tolerance", &tol)?;
+        write_table(&dir, "attachment", &att_t)?;
+        if let (Some(ts), Some(r)) = (&mc_t, &c.mc) {
+            write_table(&dir, "monte_carlo", &ts[0])?;
+            write_table(&dir, "exceedance", &ts[1])?;
+            dir.write(
+                "monte_carlo_samples.json",
+                serde_json::to_string(&r.samples)?.as_bytes(),
+            )?;
+        }
+        dir.write("envelope.json", serde_json::to_string(env)?.as_bytes())?;
+        dir.commit()?;
+    }
     let out = Printer::Stdout;
     for t in [&gov, &tol, &att_t]
         .into_iter()
@@ -215,23 +221,10 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
         writeln!(out, "{}", t.to_text())?;
     }
     writeln!(out, "{}", verdict_line(&c))?;
-    if let Some(dir) = &a.out {
-        write_table(dir, "points", &points_table(study, env, u))?;
-        write_table(dir, "governing", &gov)?;
-        write_table(dir, "tolerance", &tol)?;
-        write_table(dir, "attachment", &att_t)?;
-        if let (Some(ts), Some(r)) = (&mc_t, &c.mc) {
-            write_table(dir, "monte_carlo", &ts[0])?;
-            write_table(dir, "exceedance", &ts[1])?;
-            write(
-                &dir.join("monte_carlo_samples.json"),
-                &serde_json::to_string(&r.samples)?,
-            )?;
-        }
-        write(&dir.join("envelope.json"), &serde_json::to_string(env)?)?;
+    if let Some(d) = &a.out {
         status(&format!(
             "wrote {}: points, governing, tolerance, attachment{} (.csv, .json), envelope.json (SI)",
-            dir.display(),
+            d.display(),
             if c.mc.is_some() {
                 ", monte_carlo, exceedance"
             } else {
@@ -244,8 +237,12 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
 
 /// `caskdrop report`.
 pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcome> {
+    Plan::default()
+        .input("deck", a.deck.as_deref())
+        .folder("--out", Some(&a.out))
+        .check()?;
     let (p, spec, source) = load(&a.deck)?;
-    prepare_out(&a.out)?;
+    let dir = OutDir::prepare(&a.out)?;
     let c = compute(&p, &spec, &a.study)?;
     let (study, env) = (&c.study, &c.env);
     let att = governing_attachment(study, env)?;
@@ -271,14 +268,15 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
         units: u,
     };
     let report = report_html(&input)?;
-    write(&a.out.join("report.html"), &report.html)?;
+    dir.write("report.html", report.html.as_bytes())?;
     for (name, t) in &report.tables {
-        write_table(&a.out, name, t)?;
+        write_table(&dir, name, t)?;
     }
     for (name, svg) in &report.plots {
-        write(&a.out.join(format!("{name}.svg")), svg)?;
+        dir.write(&format!("{name}.svg"), svg.as_bytes())?;
     }
-    write(&a.out.join("envelope.json"), &serde_json::to_string(env)?)?;
+    dir.write("envelope.json", serde_json::to_string(env)?.as_bytes())?;
+    dir.commit()?;
     writeln!(Printer::Stdout, "{}", verdict_line(&c))?;
     status(&format!(
         "wrote {}: report.html, {} tables (.csv, .json), {} plots (.svg)",

@@ -1,6 +1,6 @@
 //! `caskdrop`: the command-line tool over the caskdrop library. It parses arguments, calls one
 //! library function per subcommand and prints or writes what comes back: data on stdout, status
-//! and progress on stderr.
+//! and progress on stderr, files through [`output`] (atomic, never over an input).
 //!
 //! Exit codes: 0 ran (PASS or no verdict), 1 ran and a verdict is FAIL (or a drop did not finish,
 //! or a calibration is rejected), 2 usage or input error, 3 an output could not be written.
@@ -16,8 +16,8 @@ use caskdrop::report::drop::drop_table;
 use caskdrop::report::fd::{check_tables, fd_table};
 use caskdrop::units::UnitSystem;
 use clap::{Parser, Subcommand, ValueEnum};
-use output::{status, Printer};
-use std::path::{Path, PathBuf};
+use output::{status, FileOut, OutDir, Plan, Printer};
+use std::path::PathBuf;
 
 mod accel;
 mod args;
@@ -102,9 +102,10 @@ enum Command {
         /// which limiter
         #[arg(long, value_enum, default_value = "top")]
         limiter: Which,
-        /// write every point of the curve to this CSV file
-        #[arg(long)]
-        csv: Option<PathBuf>,
+        /// write every point of the curve to this CSV file (- for stdout: the table then goes to
+        /// stderr)
+        #[arg(long, value_parser = output::file_arg())]
+        csv: Option<FileOut>,
         /// print every n-th point, 1 to 100000 (the CSV has all)
         #[arg(long, default_value = "20", value_parser = args::every)]
         every: usize,
@@ -134,8 +135,9 @@ enum Command {
         /// of the paper's literal zero angular velocity
         #[arg(long)]
         paper_spin: bool,
-        /// write the time history (history.csv) and the summary (summary.csv, summary.json) here
-        #[arg(long)]
+        /// write the time history (history.csv) and the summary (summary.csv, summary.json) to
+        /// this folder (replaced as a whole)
+        #[arg(long, value_parser = output::dir_arg())]
         out: Option<PathBuf>,
     },
     /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
@@ -209,10 +211,6 @@ fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
     Ok((if scale == 1.0 { p } else { p.scaled(scale) }, name))
 }
 
-fn write(path: &Path, text: &[u8]) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| output::failed(path.display(), e))
-}
-
 fn run(cli: Cli) -> Result<Outcome> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
@@ -241,6 +239,10 @@ fn run(cli: Cli) -> Result<Outcome> {
             every,
             steps,
         } => {
+            let text = Plan::default()
+                .input("deck", deck.as_deref())
+                .file("--csv", csv.as_ref())
+                .check()?;
             let th = drop_angle(theta)?;
             let (p, _) = load(&deck, scale)?;
             let end = match limiter {
@@ -252,13 +254,11 @@ fn run(cli: Cli) -> Result<Outcome> {
                 ..CrushSettings::default()
             };
             let c = CrushCurve::compute(&p.limiter(end).geometry, &p.materials, th, settings)?;
-            writeln!(
-                Printer::Stdout,
-                "{}",
-                fd_table(&p, end, &c, u, every).to_text()
-            )?;
-            if let Some(path) = &csv {
-                write(path, fd_table(&p, end, &c, u, 1).to_csv().as_bytes())?;
+            if let Some(o) = &csv {
+                o.write(fd_table(&p, end, &c, u, 1).to_csv().as_bytes())?;
+            }
+            writeln!(text, "{}", fd_table(&p, end, &c, u, every).to_text())?;
+            if let Some(FileOut::File(path)) = &csv {
                 status(&format!("wrote {}", path.display()));
             }
             Ok(Outcome::Done)
@@ -272,7 +272,12 @@ fn run(cli: Cli) -> Result<Outcome> {
             paper_spin,
             out,
         } => {
+            Plan::default()
+                .input("deck", deck.as_deref())
+                .folder("--out", out.as_deref())
+                .check()?;
             let (p, _) = load(&deck, scale)?;
+            let dir = out.as_deref().map(OutDir::prepare).transpose()?;
             let o = DropOptions {
                 friction: friction.0,
                 model: model.into(),
@@ -282,20 +287,22 @@ fn run(cli: Cli) -> Result<Outcome> {
             let (r, tables) = run_drop(&p, theta, &o)?;
             let what = format!("{:?} model, friction {friction}", r.kind).to_lowercase();
             let t = drop_table(&p, theta, &r, &tables, u, &what);
-            writeln!(Printer::Stdout, "{}", t.to_text())?;
-            if let Some(dir) = &out {
-                std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
+            if let Some(dir) = dir {
                 let mut hist = Vec::new();
                 r.to_csv(&mut hist)?;
-                write(&dir.join("history.csv"), &hist)?;
-                write(&dir.join("summary.csv"), t.to_csv().as_bytes())?;
-                write(
-                    &dir.join("summary.json"),
+                dir.write("history.csv", &hist)?;
+                dir.write("summary.csv", t.to_csv().as_bytes())?;
+                dir.write(
+                    "summary.json",
                     serde_json::to_string_pretty(&r.impacts)?.as_bytes(),
                 )?;
+                dir.commit()?;
+            }
+            writeln!(Printer::Stdout, "{}", t.to_text())?;
+            if let Some(out) = &out {
                 status(&format!(
                     "wrote {}: history.csv, summary.csv, summary.json",
-                    dir.display()
+                    out.display()
                 ));
             }
             // the table's verdict: bottoming or a peak over the limit; a run cut by the time

@@ -2,7 +2,7 @@
 //! `caskdrop::validation`.
 
 use crate::args::{self, FrictionArg};
-use crate::output::{self, status, Printer};
+use crate::output::{self, status, FileOut, OutDir, Plan, Printer};
 use crate::{ModelArg, Outcome};
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
@@ -14,7 +14,7 @@ use caskdrop::validation::report::{similitude_at, validate_at};
 use caskdrop::validation::runner::AccelAt;
 use caskdrop::validation::tests_file::TestsFile;
 use clap::{Args, ValueEnum};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Where the compared deceleration is read.
 #[derive(Clone, Copy, ValueEnum)]
@@ -47,8 +47,9 @@ pub struct ValidateArgs {
     /// also run every test at full size and compare with the scaled-up test article
     #[arg(long)]
     similitude: bool,
-    /// write validation.csv, validation.json and validation.md here
-    #[arg(long)]
+    /// write validation.csv, validation.json and validation.md to this folder (replaced as a
+    /// whole)
+    #[arg(long, value_parser = output::dir_arg())]
     out: Option<PathBuf>,
 }
 
@@ -97,11 +98,13 @@ pub struct CalibrateArgs {
     tie: Vec<String>,
     #[command(flatten)]
     opts: ModelOpts,
-    /// write the calibrated deck here (comments and layout kept)
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// write the report tables (calibration.md, calibration.json) here
-    #[arg(long)]
+    /// write the calibrated deck to this file, comments and layout kept (- for stdout: the tables
+    /// then go to stderr)
+    #[arg(long, value_parser = output::file_arg())]
+    out: Option<FileOut>,
+    /// write the report tables (calibration.md, calibration.json) to this folder (replaced as a
+    /// whole)
+    #[arg(long, value_parser = output::dir_arg())]
     report: Option<PathBuf>,
 }
 
@@ -129,14 +132,16 @@ fn load_tests(tests: &Option<PathBuf>) -> Result<TestsFile> {
     })
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|e| output::failed(path.display(), e))
-}
-
 /// Run `caskdrop validate`.
 pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
+    Plan::default()
+        .input("deck", a.deck.as_deref())
+        .input("--tests", a.tests.as_deref())
+        .folder("--out", a.out.as_deref())
+        .check()?;
     let (p, _, _) = load_deck_text(&a.deck)?;
     let tests = load_tests(&a.tests)?;
+    let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
     let o = DropOptions {
         model: a.opts.model.into(),
         friction: a.opts.friction.0,
@@ -150,13 +155,8 @@ pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
     } else {
         None
     };
-    writeln!(Printer::Stdout, "{}", t.to_text())?;
-    if let Some((_, st)) = &sim {
-        writeln!(Printer::Stdout, "{}", st.to_text())?;
-    }
-    if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
-        write(&dir.join("validation.csv"), &t.to_csv())?;
+    if let Some(dir) = dir {
+        dir.write("validation.csv", t.to_csv().as_bytes())?;
         let mut md = t.to_markdown();
         md.push('\n');
         md.push_str(&rep.summary_table().to_markdown());
@@ -164,15 +164,21 @@ pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
         if let Some((rows, st)) = &sim {
             md.push('\n');
             md.push_str(&st.to_markdown());
-            write(&dir.join("similitude.csv"), &st.to_csv())?;
+            dir.write("similitude.csv", st.to_csv().as_bytes())?;
             json["similitude"] = serde_json::to_value(rows)?;
         }
-        write(&dir.join("validation.md"), &md)?;
-        write(
-            &dir.join("validation.json"),
-            &serde_json::to_string_pretty(&json)?,
+        dir.write("validation.md", md.as_bytes())?;
+        dir.write(
+            "validation.json",
+            serde_json::to_string_pretty(&json)?.as_bytes(),
         )?;
-        let d = dir;
+        dir.commit()?;
+    }
+    writeln!(Printer::Stdout, "{}", t.to_text())?;
+    if let Some((_, st)) = &sim {
+        writeln!(Printer::Stdout, "{}", st.to_text())?;
+    }
+    if let Some(d) = &a.out {
         status(&format!(
             "wrote {}: validation.csv, validation.json, validation.md{}",
             d.display(),
@@ -188,8 +194,15 @@ pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
 
 /// Run `caskdrop calibrate`.
 pub fn run_calibrate(a: &CalibrateArgs) -> Result<Outcome> {
+    let text_out = Plan::default()
+        .input("deck", Some(&a.deck))
+        .input("--tests", a.tests.as_deref())
+        .file("--out", a.out.as_ref())
+        .folder("--report", a.report.as_deref())
+        .check()?;
     let (p, src, name) = load_deck_text(&Some(a.deck.clone()))?;
     let tests = load_tests(&a.tests)?;
+    let report_dir = a.report.as_deref().map(OutDir::prepare).transpose()?;
     let spec = CalibrationSpec {
         fit: a.fit.clone(),
         ties: a.tie.clone(),
@@ -209,26 +222,28 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<Outcome> {
         rep.before.table_titled("Table 1 before calibration"),
         rep.after.table_titled("Table 1 after calibration"),
     ];
-    for t in &tables {
-        writeln!(Printer::Stdout, "{}", t.to_text())?;
-    }
-    if let Some(dir) = &a.report {
-        std::fs::create_dir_all(dir).map_err(|e| output::not_created(dir, e))?;
+    if let Some(dir) = report_dir {
         let md: Vec<String> = tables.iter().map(|t| t.to_markdown()).collect();
-        write(&dir.join("calibration.md"), &md.join("\n"))?;
-        write(
-            &dir.join("calibration.json"),
-            &serde_json::to_string_pretty(&rep)?,
+        dir.write("calibration.md", md.join("\n").as_bytes())?;
+        dir.write(
+            "calibration.json",
+            serde_json::to_string_pretty(&rep)?.as_bytes(),
         )?;
-        status(&format!(
-            "wrote {}: calibration.md, calibration.json",
-            dir.display()
-        ));
+        dir.commit()?;
     }
     let rejected = rep.check().err();
     if let (Some(out), None) = (&a.out, &rejected) {
         let text = deck_text(a, &rep, &src, &name, out)?;
-        write(out, &text)?;
+        out.write(text.as_bytes())?;
+    }
+    for t in &tables {
+        writeln!(text_out, "{}", t.to_text())?;
+    }
+    if let Some(d) = &a.report {
+        status(&format!(
+            "wrote {}: calibration.md, calibration.json",
+            d.display()
+        ));
     }
     if let Some(e) = rejected {
         status(&format!(
@@ -241,7 +256,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<Outcome> {
         ));
         return Ok(Outcome::Fail);
     }
-    if let Some(path) = &a.out {
+    if let Some(FileOut::File(path)) = &a.out {
         status(&format!("wrote {}", path.display()));
     }
     Ok(Outcome::Done)
@@ -254,7 +269,7 @@ fn deck_text(
     rep: &caskdrop::validation::calibrate::CalibrationReport,
     src: &str,
     name: &str,
-    out: &Path,
+    out: &FileOut,
 ) -> Result<String> {
     let cmd: Vec<String> = std::env::args()
         .enumerate()
@@ -272,7 +287,10 @@ fn deck_text(
             AccelAtArg::ImpactEnd => " --accel-at impact-end",
         }
     );
-    let shown = out.display().to_string();
+    let shown = match out {
+        FileOut::File(p) => p.display().to_string(),
+        FileOut::Stdout => "CALIBRATED.toml".to_string(),
+    };
     let mut header = vec![
         format!("Calibrated from {name} by: {}", cmd.join(" ")),
         format!(
@@ -292,8 +310,10 @@ fn deck_text(
         header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
     }
     let text = calibrated_deck(src, &rep.values, &header)?;
-    // the written deck must parse and carry the fitted values
-    let back = parse_deck(&text, &shown, out.parent())?;
+    // the written deck must parse and carry the fitted values (relative paths in it are read
+    // from the folder it is written to, or the input deck's for stdout)
+    let base = out.path().unwrap_or(&a.deck);
+    let back = parse_deck(&text, &shown, base.parent())?;
     for (q, v) in &rep.values {
         let got = q.get(&back);
         if (got - v).abs() > 1e-5 * v.abs() {
