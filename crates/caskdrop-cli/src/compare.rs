@@ -3,7 +3,10 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use crate::args;
+use crate::output::{self, status, FileOut, Plan};
+use crate::Outcome;
+use anyhow::Result;
 use caskdrop::deck::{builtin_example, load_deck};
 use caskdrop::pipeline::{run_drop, DropOptions};
 use caskdrop::plot::{LinePlot, Series};
@@ -23,23 +26,30 @@ pub struct CompareArgs {
     #[arg(long)]
     pub deck: Option<PathBuf>,
     /// Drop angle of the test, deg (0 = side, 90 = end)
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::theta)]
     pub theta: f64,
     /// Channel to compare (default: the CG fit when positions are known, else the first)
     #[arg(long)]
     pub channel: Option<String>,
     #[command(flatten)]
     pub model: crate::ModelFlags,
-    /// Write the overlay of measured and predicted deceleration (full size) to this SVG file
-    #[arg(long)]
-    pub svg: Option<PathBuf>,
-    /// Write the comparison as JSON (SI units) to this file
-    #[arg(long)]
-    pub json: Option<PathBuf>,
+    /// Write the overlay of measured and predicted deceleration (full size) to this SVG file (-
+    /// for stdout: the table then goes to stderr)
+    #[arg(long, value_parser = output::file_arg())]
+    pub svg: Option<FileOut>,
+    /// Write the comparison as JSON (SI units) to this file (- for stdout)
+    #[arg(long, value_parser = output::file_arg())]
+    pub json: Option<FileOut>,
 }
 
 /// Run `caskdrop compare`.
-pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
+pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
+    let text = Plan::default()
+        .input("record", Some(&args.record.file))
+        .input("--deck", args.deck.as_deref())
+        .file("--svg", args.svg.as_ref())
+        .file("--json", args.json.as_ref())
+        .check()?;
     let (rec, opts) = args.record.load()?;
     let full = match &args.deck {
         Some(p) => load_deck(p)?,
@@ -71,18 +81,19 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<()> {
     if let Some(n) = inferred_note(&full) {
         t.note(n);
     }
-    println!("{}", t.to_text());
-    if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&c)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("JSON written to {}", path.display());
+    if let Some(o) = &args.json {
+        o.write(serde_json::to_string_pretty(&c)?.as_bytes())?;
     }
-    if let Some(path) = &args.svg {
-        std::fs::write(path, overlay(&c)?)
-            .with_context(|| format!("writing {}", path.display()))?;
-        println!("SVG written to {}", path.display());
+    if let Some(o) = &args.svg {
+        o.write(overlay(&c)?.as_bytes())?;
     }
-    Ok(())
+    writeln!(text, "{}", t.to_text())?;
+    for (what, o) in [("JSON", &args.json), ("SVG", &args.svg)] {
+        if let Some(FileOut::File(p)) = o {
+            status(&format!("{what} written to {}", p.display()));
+        }
+    }
+    Ok(Outcome::Done)
 }
 
 /// Metrics side by side with the errors of the prediction against the measurement.

@@ -1,7 +1,12 @@
 //! `caskdrop`: the command-line tool over the caskdrop library. It parses arguments, calls one
-//! library function per subcommand and prints or writes what comes back.
+//! library function per subcommand and prints or writes what comes back: data on stdout, status
+//! and progress on stderr, files through [`output`] (atomic, never over an input).
+//!
+//! Exit codes: 0 ran (PASS or no verdict), 1 ran and a verdict is FAIL (or a drop did not finish,
+//! or a calibration is rejected), 2 usage or input error, 3 an output could not be written.
 
-use anyhow::{bail, Context, Result};
+use anyhow::Result;
+use args::FrictionArg;
 use caskdrop::crush::{drop_angle, CrushCurve, CrushSettings};
 use caskdrop::deck::{builtin_example, load_deck, HISTAR100_NAME};
 use caskdrop::dynamics::{Friction, Model};
@@ -11,12 +16,31 @@ use caskdrop::report::drop::drop_table;
 use caskdrop::report::fd::{check_tables, fd_table};
 use caskdrop::units::UnitSystem;
 use clap::{Parser, Subcommand, ValueEnum};
-use std::path::{Path, PathBuf};
+use output::{status, FileOut, OutDir, Plan, Printer};
+use std::path::PathBuf;
 
 mod accel;
+mod args;
 mod compare;
 mod design;
+mod output;
 mod validate;
+
+/// Exit code: the run finished and a verdict is FAIL (see the README, "Exit codes").
+const EXIT_FAIL: i32 = 1;
+/// Exit code: a usage or input error (clap's own usage errors exit 2 too).
+const EXIT_INPUT: i32 = 2;
+/// Exit code: an output (a file or stdout) could not be written.
+const EXIT_OUTPUT: i32 = 3;
+
+/// How a command that ran ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// PASS, or no verdict (exit 0)
+    Done,
+    /// a verdict is FAIL, a drop did not finish or a calibration is rejected (exit 1)
+    Fail,
+}
 
 #[derive(Parser)]
 #[command(
@@ -62,7 +86,7 @@ enum Command {
         /// input deck (TOML); the built-in example when omitted
         deck: Option<PathBuf>,
         /// build the replica at this scale (lengths s, masses s^3, inertia s^5)
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value = "1", value_parser = args::scale)]
         scale: f64,
     },
     /// Static force-crush curve of a limiter at a drop angle (paper section 4)
@@ -70,22 +94,23 @@ enum Command {
         /// input deck (TOML); the built-in example when omitted
         deck: Option<PathBuf>,
         /// drop angle: angle of the package axis with the target, deg (0 = side, 90 = end)
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::theta)]
         theta: f64,
         /// replica scale (e.g. 0.125 for the paper's 1/8-scale static tests)
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value = "1", value_parser = args::scale)]
         scale: f64,
         /// which limiter
         #[arg(long, value_enum, default_value = "top")]
         limiter: Which,
-        /// write every point of the curve to this CSV file
-        #[arg(long)]
-        csv: Option<PathBuf>,
-        /// print every n-th point (the CSV has all)
-        #[arg(long, default_value_t = 20)]
+        /// write every point of the curve to this CSV file (- for stdout: the table then goes to
+        /// stderr)
+        #[arg(long, value_parser = output::file_arg())]
+        csv: Option<FileOut>,
+        /// print every n-th point, 1 to 100000 (the CSV has all)
+        #[arg(long, default_value = "20", value_parser = args::every)]
         every: usize,
-        /// crush increments from 0 to the available crush
-        #[arg(long, default_value_t = 400)]
+        /// crush increments from 0 to the available crush, 2 to 100000
+        #[arg(long, default_value = "400", value_parser = args::steps)]
         steps: usize,
     },
     /// Simulate a 9 m drop at an angle: single impact or slapdown (paper section 6)
@@ -94,15 +119,16 @@ enum Command {
         deck: Option<PathBuf>,
         /// drop angle: angle of the package axis with the target, deg (0 = side, 90 = end);
         /// the top limiter strikes first
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::theta)]
         theta: f64,
         /// replica scale (e.g. 0.25 for the paper's quarter-scale drop tests)
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value = "1", value_parser = args::scale)]
         scale: f64,
         #[command(flatten)]
         model: ModelFlags,
-        /// write the time history (history.csv) and the summary (summary.csv, summary.json) here
-        #[arg(long)]
+        /// write the time history (history.csv) and the summary (summary.csv, summary.json) to
+        /// this folder (replaced as a whole)
+        #[arg(long, value_parser = output::dir_arg())]
         out: Option<PathBuf>,
     },
     /// Analyse a drop-test accelerogram: filter, pulse metrics, scale-up to full size
@@ -150,9 +176,9 @@ pub struct ModelFlags {
     #[arg(long, value_enum, default_value = "planar")]
     pub model: ModelArg,
     /// planar model: friction at the target: none, stick (no slip while loaded, as the paper's
-    /// pivot) or mu=0.3 (Coulomb); default none
-    #[arg(long)]
-    pub friction: Option<String>,
+    /// pivot) or mu=0.3 (Coulomb, 0 to 5); default none
+    #[arg(long, value_parser = args::friction)]
+    pub friction: Option<FrictionArg>,
     /// paper model: step 1 also turns the package and step 2 starts with the spin it gave,
     /// instead of the paper's literal zero angular velocity
     #[arg(long)]
@@ -165,17 +191,15 @@ impl ModelFlags {
         match self.model {
             ModelArg::Planar => {
                 if self.paper_spin {
-                    bail!("--paper-spin applies to --model paper only (the planar model turns the package by itself)");
+                    anyhow::bail!("--paper-spin applies to --model paper only (the planar model turns the package by itself)");
                 }
-                let friction = match &self.friction {
-                    Some(f) => parse_friction(f)?,
-                    None => Friction::None,
-                };
-                Ok(Model::Planar { friction })
+                Ok(Model::Planar {
+                    friction: self.friction.map_or(Friction::None, |f| f.0),
+                })
             }
             ModelArg::Paper => {
                 if let Some(f) = &self.friction {
-                    bail!("--friction {f} applies to --model planar only (the paper model assumes a pivot that does not slide)");
+                    anyhow::bail!("--friction {f} applies to --model planar only (the paper model assumes a pivot that does not slide)");
                 }
                 Ok(Model::Paper {
                     carry_spin: self.paper_spin,
@@ -197,29 +221,24 @@ impl ModelFlags {
     }
 }
 
-fn parse_friction(s: &str) -> Result<Friction> {
-    match s {
-        "none" => Ok(Friction::None),
-        "stick" => Ok(Friction::Stick),
-        _ => match s.strip_prefix("mu=").map(str::parse::<f64>) {
-            Some(Ok(mu)) if mu.is_finite() && mu >= 0.0 => Ok(Friction::Coulomb(mu)),
-            _ => bail!("--friction {s}: expected none, stick or mu=VALUE with a coefficient >= 0 (e.g. mu=0.3)"),
-        },
-    }
-}
-
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
-        eprintln!("error: {e:#}");
-        std::process::exit(2);
-    }
+    let code = match run(cli).and_then(|o| Printer::Stdout.flush().map(|()| o)) {
+        Ok(Outcome::Done) => 0,
+        Ok(Outcome::Fail) => EXIT_FAIL,
+        Err(e) => {
+            status(&format!("error: {e:#}"));
+            if output::is_output_failure(&e) {
+                EXIT_OUTPUT
+            } else {
+                EXIT_INPUT
+            }
+        }
+    };
+    std::process::exit(code);
 }
 
 fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
-    if !(scale.is_finite() && scale > 0.0) {
-        bail!("--scale {scale}: expected a positive number (e.g. 0.25 for a quarter-scale model)");
-    }
     let (p, name) = match deck {
         Some(path) => (load_deck(path)?, path.display().to_string()),
         None => (builtin_example()?, HISTAR100_NAME.to_string()),
@@ -227,27 +246,24 @@ fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
     Ok((if scale == 1.0 { p } else { p.scaled(scale) }, name))
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
-}
-
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli) -> Result<Outcome> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
-        Command::Accel(a) => accel::run(&a)?,
-        Command::Compare(a) => compare::run(&a, u)?,
-        Command::Validate(a) => validate::run_validate(&a)?,
-        Command::Calibrate(a) => validate::run_calibrate(&a)?,
-        Command::Design(a) => design::run_design(&a, u)?,
+        Command::Accel(a) => accel::run(&a),
+        Command::Compare(a) => compare::run(&a, u),
+        Command::Validate(a) => validate::run_validate(&a),
+        Command::Calibrate(a) => validate::run_calibrate(&a),
+        Command::Design(a) => design::run_design(&a, u),
         Command::Report(a) => {
             let cmd: Vec<String> = std::env::args().collect();
-            design::run_report(&a, u, &cmd.join(" "))?
+            design::run_report(&a, u, &cmd.join(" "))
         }
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {
-                println!("{}", t.to_text());
+                writeln!(Printer::Stdout, "{}", t.to_text())?;
             }
+            Ok(Outcome::Done)
         }
         Command::Fd {
             deck,
@@ -258,6 +274,10 @@ fn run(cli: Cli) -> Result<()> {
             every,
             steps,
         } => {
+            let text = Plan::default()
+                .input("deck", deck.as_deref())
+                .file("--csv", csv.as_ref())
+                .check()?;
             let th = drop_angle(theta)?;
             let (p, _) = load(&deck, scale)?;
             let end = match limiter {
@@ -269,12 +289,14 @@ fn run(cli: Cli) -> Result<()> {
                 ..CrushSettings::default()
             };
             let c = CrushCurve::compute(&p.limiter(end).geometry, &p.materials, th, settings)?;
-            let t = fd_table(&p, end, &c, u, every);
-            println!("{}", t.to_text());
-            if let Some(path) = csv {
-                write(&path, &fd_table(&p, end, &c, u, 1).to_csv())?;
-                println!("wrote {}", path.display());
+            if let Some(o) = &csv {
+                o.write(fd_table(&p, end, &c, u, 1).to_csv().as_bytes())?;
             }
+            writeln!(text, "{}", fd_table(&p, end, &c, u, every).to_text())?;
+            if let Some(FileOut::File(path)) = &csv {
+                status(&format!("wrote {}", path.display()));
+            }
+            Ok(Outcome::Done)
         }
         Command::Drop {
             deck,
@@ -284,7 +306,12 @@ fn run(cli: Cli) -> Result<()> {
             out,
         } => {
             let m = model.model()?;
+            Plan::default()
+                .input("deck", deck.as_deref())
+                .folder("--out", out.as_deref())
+                .check()?;
             let (p, _) = load(&deck, scale)?;
+            let dir = out.as_deref().map(OutDir::prepare).transpose()?;
             let o = DropOptions {
                 model: m,
                 ..DropOptions::default()
@@ -292,19 +319,14 @@ fn run(cli: Cli) -> Result<()> {
             let (r, _) = run_drop(&p, theta, &o)?;
             let what = caskdrop::validation::report::model_text(&m);
             let t = drop_table(&p, theta, &r, u, &what);
-            println!("{}", t.to_text());
-            if let Some(dir) = out {
-                std::fs::create_dir_all(&dir)
-                    .with_context(|| format!("cannot create {}", dir.display()))?;
-                let hist = dir.join("history.csv");
-                let file = std::fs::File::create(&hist)
-                    .with_context(|| format!("cannot write {}", hist.display()))?;
-                r.to_csv(std::io::BufWriter::new(file))
-                    .with_context(|| format!("cannot write {}", hist.display()))?;
-                write(&dir.join("summary.csv"), &t.to_csv())?;
-                write(
-                    &dir.join("summary.json"),
-                    &serde_json::to_string_pretty(&serde_json::json!({
+            if let Some(dir) = dir {
+                let mut hist = Vec::new();
+                r.to_csv(&mut hist)?;
+                dir.write("history.csv", &hist)?;
+                dir.write("summary.csv", t.to_csv().as_bytes())?;
+                dir.write(
+                    "summary.json",
+                    serde_json::to_string_pretty(&serde_json::json!({
                         "theta_deg": theta,
                         "model": m,
                         "outcome": r.outcome,
@@ -312,11 +334,26 @@ fn run(cli: Cli) -> Result<()> {
                         "energy": r.energy,
                         "events": r.events,
                         "warnings": r.warnings,
-                    }))?,
+                    }))?
+                    .as_bytes(),
                 )?;
-                println!("wrote {}, summary.csv, summary.json", hist.display());
+                dir.commit()?;
             }
+            writeln!(Printer::Stdout, "{}", t.to_text())?;
+            if let Some(out) = &out {
+                status(&format!(
+                    "wrote {}: history.csv, summary.csv, summary.json",
+                    out.display()
+                ));
+            }
+            // the table's verdict: bottoming or a peak over the limit; a run cut by the time
+            // limit did not finish
+            let limit = p.acceptance.peak_g;
+            let fail = !r.outcome.finished()
+                || r.impacts
+                    .iter()
+                    .any(|i| i.bottoming.is_some() || i.peak_g > limit);
+            Ok(if fail { Outcome::Fail } else { Outcome::Done })
         }
     }
-    Ok(())
 }

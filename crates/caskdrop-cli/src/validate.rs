@@ -1,7 +1,8 @@
 //! `caskdrop validate` and `caskdrop calibrate`: argument parsing and output only; the work is
 //! `caskdrop::validation`.
 
-use crate::ModelFlags;
+use crate::output::{self, status, FileOut, OutDir, Plan, Printer};
+use crate::{ModelFlags, Outcome};
 use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
 use caskdrop::package::Package;
@@ -12,7 +13,7 @@ use caskdrop::validation::report::{similitude_at, validate_at};
 use caskdrop::validation::runner::AccelAt;
 use caskdrop::validation::tests_file::TestsFile;
 use clap::{Args, ValueEnum};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Where the compared deceleration is read.
 #[derive(Clone, Copy, ValueEnum)]
@@ -45,8 +46,9 @@ pub struct ValidateArgs {
     /// also run every test at full size and compare with the scaled-up test article
     #[arg(long)]
     similitude: bool,
-    /// write validation.csv, validation.json and validation.md here
-    #[arg(long)]
+    /// write validation.csv, validation.json and validation.md to this folder (replaced as a
+    /// whole)
+    #[arg(long, value_parser = output::dir_arg())]
     out: Option<PathBuf>,
 }
 
@@ -77,20 +79,22 @@ pub struct CalibrateArgs {
     /// cases fitted, comma-separated (default: all of Table 1, A,B,C,D1,D2)
     #[arg(long, value_delimiter = ',')]
     cases: Vec<String>,
-    /// weights of the quantities in the cost
-    #[arg(long, default_value = "decel=1,crush=1,duration=0.5")]
-    weights: String,
+    /// weights of the quantities in the cost (each >= 0)
+    #[arg(long, default_value = "decel=1,crush=1,duration=0.5", value_parser = Weights::parse)]
+    weights: Weights,
     /// tie a parameter to another: K=S makes zone K follow zone S (keeping their start ratio);
     /// repeatable
     #[arg(long)]
     tie: Vec<String>,
     #[command(flatten)]
     opts: ModelOpts,
-    /// write the calibrated deck here (comments and layout kept)
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// write the report tables (calibration.md, calibration.json) here
-    #[arg(long)]
+    /// write the calibrated deck to this file, comments and layout kept (- for stdout: the tables
+    /// then go to stderr)
+    #[arg(long, value_parser = output::file_arg())]
+    out: Option<FileOut>,
+    /// write the report tables (calibration.md, calibration.json) to this folder (replaced as a
+    /// whole)
+    #[arg(long, value_parser = output::dir_arg())]
     report: Option<PathBuf>,
 }
 
@@ -118,31 +122,29 @@ fn load_tests(tests: &Option<PathBuf>) -> Result<TestsFile> {
     })
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
-}
-
 /// Run `caskdrop validate`.
-pub fn run_validate(a: &ValidateArgs) -> Result<()> {
+pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
+    Plan::default()
+        .input("deck", a.deck.as_deref())
+        .input("--tests", a.tests.as_deref())
+        .folder("--out", a.out.as_deref())
+        .check()?;
     let (p, _, _) = load_deck_text(&a.deck)?;
     let tests = load_tests(&a.tests)?;
+    let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
     let o = DropOptions {
         model: a.opts.model.model()?,
         ..DropOptions::default()
     };
     let rep = validate_at(&p, &tests, &o, a.opts.accel_at.into())?;
     let t = rep.table();
-    println!("{}", t.to_text());
     let sim = if a.similitude {
-        let (rows, st) = similitude_at(&p, &tests, &o, a.opts.accel_at.into())?;
-        println!("{}", st.to_text());
-        Some((rows, st))
+        Some(similitude_at(&p, &tests, &o, a.opts.accel_at.into())?)
     } else {
         None
     };
-    if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        write(&dir.join("validation.csv"), &t.to_csv())?;
+    if let Some(dir) = dir {
+        dir.write("validation.csv", t.to_csv().as_bytes())?;
         let mut md = t.to_markdown();
         md.push('\n');
         md.push_str(&rep.summary_table().to_markdown());
@@ -150,30 +152,49 @@ pub fn run_validate(a: &ValidateArgs) -> Result<()> {
         if let Some((rows, st)) = &sim {
             md.push('\n');
             md.push_str(&st.to_markdown());
-            write(&dir.join("similitude.csv"), &st.to_csv())?;
+            dir.write("similitude.csv", st.to_csv().as_bytes())?;
             json["similitude"] = serde_json::to_value(rows)?;
         }
-        write(&dir.join("validation.md"), &md)?;
-        write(
-            &dir.join("validation.json"),
-            &serde_json::to_string_pretty(&json)?,
+        dir.write("validation.md", md.as_bytes())?;
+        dir.write(
+            "validation.json",
+            serde_json::to_string_pretty(&json)?.as_bytes(),
         )?;
-        println!(
-            "wrote {}/validation.csv, validation.json, validation.md",
-            dir.display()
-        );
+        dir.commit()?;
     }
-    Ok(())
+    writeln!(Printer::Stdout, "{}", t.to_text())?;
+    if let Some((_, st)) = &sim {
+        writeln!(Printer::Stdout, "{}", st.to_text())?;
+    }
+    if let Some(d) = &a.out {
+        status(&format!(
+            "wrote {}: validation.csv, validation.json, validation.md{}",
+            d.display(),
+            if sim.is_some() {
+                ", similitude.csv"
+            } else {
+                ""
+            }
+        ));
+    }
+    Ok(Outcome::Done)
 }
 
 /// Run `caskdrop calibrate`.
-pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
+pub fn run_calibrate(a: &CalibrateArgs) -> Result<Outcome> {
+    let text_out = Plan::default()
+        .input("deck", Some(&a.deck))
+        .input("--tests", a.tests.as_deref())
+        .file("--out", a.out.as_ref())
+        .folder("--report", a.report.as_deref())
+        .check()?;
     let (p, src, name) = load_deck_text(&Some(a.deck.clone()))?;
     let tests = load_tests(&a.tests)?;
+    let report_dir = a.report.as_deref().map(OutDir::prepare).transpose()?;
     let spec = CalibrationSpec {
         fit: a.fit.clone(),
         ties: a.tie.clone(),
-        weights: Weights::parse(&a.weights)?,
+        weights: a.weights,
         cases: a.cases.clone(),
         model: a.opts.model.model()?,
         accel_at: a.opts.accel_at.into(),
@@ -187,65 +208,101 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<()> {
         rep.before.table_titled("Table 1 before calibration"),
         rep.after.table_titled("Table 1 after calibration"),
     ];
-    for t in &tables {
-        println!("{}", t.to_text());
-    }
-    if let Some(dir) = &a.report {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    if let Some(dir) = report_dir {
         let md: Vec<String> = tables.iter().map(|t| t.to_markdown()).collect();
-        write(&dir.join("calibration.md"), &md.join("\n"))?;
-        write(
-            &dir.join("calibration.json"),
-            &serde_json::to_string_pretty(&rep)?,
+        dir.write("calibration.md", md.join("\n").as_bytes())?;
+        dir.write(
+            "calibration.json",
+            serde_json::to_string_pretty(&rep)?.as_bytes(),
         )?;
-        println!("wrote {}/calibration.md, calibration.json", dir.display());
+        dir.commit()?;
     }
-    rep.check()?;
-    if let Some(out) = &a.out {
-        let cmd: Vec<String> = std::env::args()
-            .enumerate()
-            .map(|(i, s)| if i == 0 { "caskdrop".to_string() } else { s })
-            .collect();
-        let extra = format!(
-            "{}{}",
-            a.opts.model.text(),
-            match a.opts.accel_at {
-                AccelAtArg::Cg => "",
-                AccelAtArg::ImpactEnd => " --accel-at impact-end",
-            }
-        );
-        let mut header = vec![
-            format!("Calibrated from {name} by: {}", cmd.join(" ")),
-            format!(
-                "Fitted with {}; compare with: caskdrop validate {} {extra}",
-                caskdrop::validation::report::model_text(&spec.model),
-                out.display(),
-            ),
-            "Fitted values (the rest of the deck is unchanged):".to_string(),
-        ];
-        for q in &rep.params {
-            header.push(format!(
-                "  {} = {:.6} {} (start {:.6})",
-                q.name, q.value, q.unit, q.initial
-            ));
-        }
-        for (fo, le, r) in &rep.ties {
-            header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
-        }
-        let text = calibrated_deck(&src, &rep.values, &header)?;
-        // the written deck must parse and carry the fitted values
-        let back = parse_deck(&text, &out.display().to_string(), out.parent())?;
-        for (q, v) in &rep.values {
-            let got = q.get(&back);
-            if (got - v).abs() > 1e-5 * v.abs() {
-                bail!(
-                    "internal: the written deck has {} = {got}, the fit {v}",
-                    q.name
-                );
-            }
-        }
-        write(out, &text)?;
-        println!("wrote {}", out.display());
+    let rejected = rep.check().err();
+    if let (Some(out), None) = (&a.out, &rejected) {
+        let text = deck_text(a, &rep, &src, &name, out)?;
+        out.write(text.as_bytes())?;
     }
-    Ok(())
+    for t in &tables {
+        writeln!(text_out, "{}", t.to_text())?;
+    }
+    if let Some(d) = &a.report {
+        status(&format!(
+            "wrote {}: calibration.md, calibration.json",
+            d.display()
+        ));
+    }
+    if let Some(e) = rejected {
+        status(&format!(
+            "FAIL: calibration rejected: {e}{}",
+            if a.out.is_some() {
+                "; the calibrated deck is not written"
+            } else {
+                ""
+            }
+        ));
+        return Ok(Outcome::Fail);
+    }
+    if let Some(FileOut::File(path)) = &a.out {
+        status(&format!("wrote {}", path.display()));
+    }
+    Ok(Outcome::Done)
+}
+
+/// The calibrated deck: the input's text with the fitted values and a header saying how it was
+/// made; checked to parse back to the fitted values.
+fn deck_text(
+    a: &CalibrateArgs,
+    rep: &caskdrop::validation::calibrate::CalibrationReport,
+    src: &str,
+    name: &str,
+    out: &FileOut,
+) -> Result<String> {
+    let cmd: Vec<String> = std::env::args()
+        .enumerate()
+        .map(|(i, s)| if i == 0 { "caskdrop".to_string() } else { s })
+        .collect();
+    let extra = format!(
+        "{}{}",
+        a.opts.model.text(),
+        match a.opts.accel_at {
+            AccelAtArg::Cg => "",
+            AccelAtArg::ImpactEnd => " --accel-at impact-end",
+        }
+    );
+    let shown = match out {
+        FileOut::File(p) => p.display().to_string(),
+        FileOut::Stdout => "CALIBRATED.toml".to_string(),
+    };
+    let mut header = vec![
+        format!("Calibrated from {name} by: {}", cmd.join(" ")),
+        format!(
+            "Fitted with the {}; compare with: caskdrop validate {shown} {extra}",
+            caskdrop::validation::report::model_text(&a.opts.model.model()?),
+        ),
+        "Fitted values (the rest of the deck is unchanged):".to_string(),
+    ];
+    for q in &rep.params {
+        header.push(format!(
+            "  {} = {:.6} {} (start {:.6})",
+            q.name, q.value, q.unit, q.initial
+        ));
+    }
+    for (fo, le, r) in &rep.ties {
+        header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
+    }
+    let text = calibrated_deck(src, &rep.values, &header)?;
+    // the written deck must parse and carry the fitted values (relative paths in it are read
+    // from the folder it is written to, or the input deck's for stdout)
+    let base = out.path().unwrap_or(&a.deck);
+    let back = parse_deck(&text, &shown, base.parent())?;
+    for (q, v) in &rep.values {
+        let got = q.get(&back);
+        if (got - v).abs() > 1e-5 * v.abs() {
+            bail!(
+                "internal: the written deck has {} = {got}, the fit {v}",
+                q.name
+            );
+        }
+    }
+    Ok(text)
 }

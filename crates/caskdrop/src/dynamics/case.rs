@@ -264,7 +264,12 @@ impl DropCase {
             friction: Friction::Coulomb(mu),
         } = self.model
         {
-            check("friction mu", mu, (0.0..=10.0).contains(&mu), "within [0, 10]")?;
+            check(
+                "friction mu",
+                mu,
+                (0.0..=10.0).contains(&mu),
+                "within [0, 10]",
+            )?;
         }
         check(
             "unloading damping",

@@ -265,12 +265,21 @@ mod tests {
     #[test]
     fn force_and_moment_are_the_gradient_of_the_energy() {
         let f = face();
-        for &(th, y) in &[(0.2, 1.49), (0.25, 1.49), (0.15, 1.52), (0.21, 1.5001), (0.05, 1.4)] {
+        for &(th, y) in &[
+            (0.2, 1.49),
+            (0.25, 1.49),
+            (0.15, 1.52),
+            (0.21, 1.5001),
+            (0.05, 1.4),
+        ] {
             let e = f.eval(th, y);
             let h = 1e-7;
             let dvdy = (f.eval(th, y + h).energy - f.eval(th, y - h).energy) / (2.0 * h);
             let dvdt = (f.eval(th + h, y).energy - f.eval(th - h, y).energy) / (2.0 * h);
-            assert!((dvdy + e.force).abs() <= 1e-5 * e.force.max(1.0), "{th} {y}");
+            assert!(
+                (dvdy + e.force).abs() <= 1e-5 * e.force.max(1.0),
+                "{th} {y}"
+            );
             assert!(
                 (dvdt - e.force * e.arm).abs() <= 1e-5 * (e.force * e.arm).abs().max(1.0),
                 "{th} {y}: {dvdt} vs {}",

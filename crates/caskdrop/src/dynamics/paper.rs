@@ -43,12 +43,12 @@ use std::cell::Cell;
 
 use super::case::{DropCase, DynamicsError, RigidPackage};
 use super::contact::{event_direction, Contact, ContactEvent, Phase};
+use super::face::View;
 use super::ode::{integrate, max_over, Direction, End, OdeSystem, Options, Step, MAX_EVENTS};
 use super::response::{
     Bottoming, EndReason, EnergyBalance, EventRecord, HistoryRow, ImpactKind, ImpactSummary,
     Limiter, Outcome, Response, ResponseKind, Warning,
 };
-use super::face::View;
 use super::single::{check_model, run, Striker, MAX_PHASES};
 use super::LimiterModel;
 use crate::units::G0;

@@ -236,7 +236,8 @@ impl Sys<'_> {
         let slip_v = vx - om * yc;
         // no-slip force: d(v_s)/dt = X'' - Y phi'' - phi' Y' = -beta v_s with
         // X'' = T/M, phi'' = (q - Y T)/I
-        let t_req = (-BAUMGARTE * slip_v + om * vy + yc * q / inertia) / (1.0 / m + yc * yc / inertia);
+        let t_req =
+            (-BAUMGARTE * slip_v + om * vy + yc * q / inertia) / (1.0 / m + yc * yc / inertia);
         // touching the target (geometrically: crushing, or the face penetrating), which holds a
         // stick constraint also while an unloading face's damped force is clipped to zero
         let touch = [0, 1].map(|i| match self.lc[i].mode {
@@ -652,102 +653,101 @@ impl<'a> Run<'a> {
             return Ok(None);
         }
         match ev {
-
-        Ev::Turn(i) => {
-            let le = e.l[i];
-            let c = y[10 + i];
-            let k = self.unloading_k(i, le.th, c);
-            let f = self.views[i].z(le.th, c, 0.0) * le.f_static;
-            let arm = le.h * sigma(i);
-            let face = Face::at_turn(&self.views[i], le.th, le.d, f, arm, k);
-            self.left_at_turns += f * f / (2.0 * k);
-            self.lc[i].mode = Mode::Elastic;
-            self.lc[i].face = Some(face);
-            self.lc[i].c = 2.0 * self.damping_ratio * (k * self.pkg.mass).sqrt();
-            // the face's rocking stiffness k b^2 / 3 against the package's inertia
-            self.lc[i].c_rot = 2.0
-                * self.damping_ratio
-                * (k * face.b * face.b / 3.0 * self.pkg.inertia_cg).sqrt();
-            if let Some(o) = self.open[i] {
-                self.impacts[o].turned = true;
+            Ev::Turn(i) => {
+                let le = e.l[i];
+                let c = y[10 + i];
+                let k = self.unloading_k(i, le.th, c);
+                let f = self.views[i].z(le.th, c, 0.0) * le.f_static;
+                let arm = le.h * sigma(i);
+                let face = Face::at_turn(&self.views[i], le.th, le.d, f, arm, k);
+                self.left_at_turns += f * f / (2.0 * k);
+                self.lc[i].mode = Mode::Elastic;
+                self.lc[i].face = Some(face);
+                self.lc[i].c = 2.0 * self.damping_ratio * (k * self.pkg.mass).sqrt();
+                // the face's rocking stiffness k b^2 / 3 against the package's inertia
+                self.lc[i].c_rot = 2.0
+                    * self.damping_ratio
+                    * (k * face.b * face.b / 3.0 * self.pkg.inertia_cg).sqrt();
+                if let Some(o) = self.open[i] {
+                    self.impacts[o].turned = true;
+                }
+                self.log(t, "turn", Some(i));
             }
-            self.log(t, "turn", Some(i));
-        }
-        Ev::Lift(i) => {
-            self.lc[i].mode = Mode::Elastic;
-            self.lc[i].face = None;
-            self.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
-            self.log(t, "lift-off", Some(i));
-        }
-        Ev::Reload(i) | Ev::Virgin(i) => {
-            if matches!(ev, Ev::Virgin(_)) {
-                // virgin material: the crush starts anew where it touches
-                y[10 + i] = 0.0;
+            Ev::Lift(i) => {
+                self.lc[i].mode = Mode::Elastic;
+                self.lc[i].face = None;
+                self.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
+                self.log(t, "lift-off", Some(i));
             }
-            self.start_crushing(i, e);
-            let name = if matches!(ev, Ev::Reload(_)) {
-                "reload"
-            } else {
-                "contact"
-            };
-            if self.open[i].is_none() {
-                self.open_impact(i, t, y, e);
+            Ev::Reload(i) | Ev::Virgin(i) => {
+                if matches!(ev, Ev::Virgin(_)) {
+                    // virgin material: the crush starts anew where it touches
+                    y[10 + i] = 0.0;
+                }
+                self.start_crushing(i, e);
+                let name = if matches!(ev, Ev::Reload(_)) {
+                    "reload"
+                } else {
+                    "contact"
+                };
+                if self.open[i].is_none() {
+                    self.open_impact(i, t, y, e);
+                }
+                if self.fric == Fric::Free || !e.touching_other(i) {
+                    self.landing_friction(y, e);
+                }
+                self.log(t, name, Some(i));
             }
-            if self.fric == Fric::Free || !e.touching_other(i) {
-                self.landing_friction(y, e);
+            Ev::FaceOn(i) => {
+                if self.open[i].is_none() {
+                    self.open_impact(i, t, y, e);
+                }
+                if self.fric == Fric::Free || !e.touching_other(i) {
+                    self.landing_friction(y, e);
+                }
+                self.log(t, "contact", Some(i));
             }
-            self.log(t, name, Some(i));
-        }
-        Ev::FaceOn(i) => {
-            if self.open[i].is_none() {
-                self.open_impact(i, t, y, e);
+            Ev::FaceOff(i) => {
+                self.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
+                if !e.touching_other(i) {
+                    self.fric = Fric::Free;
+                }
+                self.log(t, "separation", Some(i));
             }
-            if self.fric == Fric::Free || !e.touching_other(i) {
-                self.landing_friction(y, e);
+            Ev::PulseEnd(i) => {
+                self.close_impact(i, t, EndReason::PulseEnd, None);
+                self.log(t, "pulse end", Some(i));
             }
-            self.log(t, "contact", Some(i));
-        }
-        Ev::FaceOff(i) => {
-            self.close_impact(i, t, EndReason::Separation, Some(-e.l[i].va));
-            if !e.touching_other(i) {
-                self.fric = Fric::Free;
+            Ev::Bottom(i) => {
+                self.lc[i].bottomed = true;
+                if let Some(o) = self.open[i] {
+                    self.impacts[o].summary.bottoming = Some(Bottoming {
+                        time: t,
+                        crush: e.l[i].d,
+                    });
+                }
+                self.log(t, "bottoming", Some(i));
+                for j in 0..2 {
+                    if self.open[j].is_some() {
+                        self.close_impact(j, t, EndReason::Bottomed, None);
+                    }
+                }
+                return Ok(Some(Outcome::Bottomed));
             }
-            self.log(t, "separation", Some(i));
-        }
-        Ev::PulseEnd(i) => {
-            self.close_impact(i, t, EndReason::PulseEnd, None);
-            self.log(t, "pulse end", Some(i));
-        }
-        Ev::Bottom(i) => {
-            self.lc[i].bottomed = true;
-            if let Some(o) = self.open[i] {
-                self.impacts[o].summary.bottoming = Some(Bottoming {
-                    time: t,
-                    crush: e.l[i].d,
-                });
+            Ev::Unstick => {
+                self.fric = Fric::Slip(-e.t_req.signum());
+                self.log(t, "slip", None);
             }
-            self.log(t, "bottoming", Some(i));
-            for j in 0..2 {
-                if self.open[j].is_some() {
-                    self.close_impact(j, t, EndReason::Bottomed, None);
+            Ev::SlipZero(_) => {
+                if let Friction::Coulomb(mu) = self.friction {
+                    let mut probe = *e;
+                    probe.slip_v = 0.0;
+                    self.fric = decide_coulomb(&probe, mu);
+                    if self.fric == Fric::Stuck {
+                        self.log(t, "stick", None);
+                    }
                 }
             }
-            return Ok(Some(Outcome::Bottomed));
-        }
-        Ev::Unstick => {
-            self.fric = Fric::Slip(-e.t_req.signum());
-            self.log(t, "slip", None);
-        }
-        Ev::SlipZero(_) => {
-            if let Friction::Coulomb(mu) = self.friction {
-                let mut probe = *e;
-                probe.slip_v = 0.0;
-                self.fric = decide_coulomb(&probe, mu);
-                if self.fric == Fric::Stuck {
-                    self.log(t, "stick", None);
-                }
-            }
-        }
         }
         Ok(None)
     }
@@ -831,7 +831,20 @@ pub fn planar_drop(
     let a0 = views[0].available(th0);
     let a1 = views[1].available(-th0);
     let lscale = y0c.abs().max(a0.abs()).max(a1.abs()).max(1e-3);
-    let scale = [lscale, lscale, 1.0, v0, v0, v0 / lscale, e0, e0, e0, e0, lscale, lscale];
+    let scale = [
+        lscale,
+        lscale,
+        1.0,
+        v0,
+        v0,
+        v0 / lscale,
+        e0,
+        e0,
+        e0,
+        e0,
+        lscale,
+        lscale,
+    ];
     // the farthest any limiter point can be below the CG: beyond it no contact is possible
     let reach = (0..=72)
         .map(|k| -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 36.0)
@@ -952,8 +965,7 @@ pub fn planar_drop(
                         None => rest_candidate = Some((t, y[2], y[1])),
                         Some((tc, pc, yc)) => {
                             if t - tc >= 0.05 {
-                                if (y[2] - pc).abs() < 1e-4 && (y[1] - yc).abs() < 1e-5 * lscale
-                                {
+                                if (y[2] - pc).abs() < 1e-4 && (y[1] - yc).abs() < 1e-5 * lscale {
                                     break Outcome::Rest;
                                 }
                                 rest_candidate = Some((t, y[2], y[1]));

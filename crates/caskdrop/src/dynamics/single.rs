@@ -105,7 +105,8 @@ impl OdeSystem<6> for Sys<'_, '_> {
             Some(i) => {
                 let w = -y[4] / i;
                 let h = 1e-7 * self.avail[0].abs().max(1e-3);
-                let da = (self.arm(d + h) - self.arm((d - h).max(0.0))) / (d + h - (d - h).max(0.0));
+                let da =
+                    (self.arm(d + h) - self.arm((d - h).max(0.0))) / (d + h - (d - h).max(0.0));
                 (
                     v - arm * w,
                     self.g - f0 / self.mass - f0 * arm * arm / i + w * da * v,
@@ -208,8 +209,6 @@ pub(crate) struct SingleRun {
     pub v_cg: f64,
     /// own-angle rate at the end (rad/s; non-zero with spin only)
     pub w: f64,
-    /// contact arm at the end (m)
-    pub arm: f64,
     /// CG drop since first contact (m)
     pub drop: f64,
     /// plastic memory of each striker at the end
@@ -420,12 +419,7 @@ pub(crate) fn run(
     }
     .close();
     let (ext, int) = strikers[0].model.crush_split(strikers[0].theta, max_crush);
-    let mut summary = ImpactSummary::start(
-        limiter,
-        ImpactKind::Primary,
-        0.0,
-        strikers[0].theta,
-    );
+    let mut summary = ImpactSummary::start(limiter, ImpactKind::Primary, 0.0, strikers[0].theta);
     let peak_g = peak.1 / G0;
     summary.peak_g = peak_g;
     summary.peak_decel = peak.1;
@@ -476,7 +470,6 @@ pub(crate) fn run(
         d: y[0],
         v_cg,
         w,
-        arm: sys.arm(y[0]),
         drop: y[5],
         contacts,
         bottomed,

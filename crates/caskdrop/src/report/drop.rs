@@ -86,9 +86,14 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
     }
     tab.note(match &r.outcome {
         Outcome::Rest => "run: the package comes to rest on the target".to_string(),
-        Outcome::Away => "run: the package moves away from the target, no further contact possible".to_string(),
+        Outcome::Away => {
+            "run: the package moves away from the target, no further contact possible".to_string()
+        }
         Outcome::ImpactOver => "run: the impact the model describes is over".to_string(),
-        Outcome::Bottomed => "run: stopped where a limiter BOTTOMS OUT (the overpack meets the target through it)".to_string(),
+        Outcome::Bottomed => {
+            "run: stopped where a limiter BOTTOMS OUT (the overpack meets the target through it)"
+                .to_string()
+        }
         Outcome::DidNotFinish { reason } => format!("run: DID NOT FINISH ({reason}): no verdict"),
     });
     for imp in r.impacts.iter().skip(1) {

@@ -418,7 +418,9 @@ pub fn validate_at(
 /// carried into step 2)".
 pub fn model_text(m: &Model) -> String {
     match m {
-        Model::Planar { friction } => format!("planar model, friction {}", friction_text(*friction)),
+        Model::Planar { friction } => {
+            format!("planar model, friction {}", friction_text(*friction))
+        }
         Model::Paper { carry_spin: true } => "paper model (spin carried into step 2)".into(),
         Model::Paper { carry_spin: false } => "paper model".into(),
     }

@@ -345,10 +345,9 @@ impl Runner {
                         let c = &self.cases[i];
                         let pred = match &r {
                             Err(e) => Err(e.clone()),
-                            Ok((resp, _)) if !resp.outcome.finished() => Err(format!(
-                                "the drop did not finish ({:?})",
-                                resp.outcome
-                            )),
+                            Ok((resp, _)) if !resp.outcome.finished() => {
+                                Err(format!("the drop did not finish ({:?})", resp.outcome))
+                            }
                             Ok((resp, _)) => {
                                 let imp = if c.kind == CaseKind::SlapdownSecondary {
                                     resp.secondary()
