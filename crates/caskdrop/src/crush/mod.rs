@@ -366,26 +366,6 @@ impl CrushCurve {
         self.interp(&self.force, d)
     }
 
-    /// Static crush energy at total crush `d` (J): the exact integral of the piecewise-linear
-    /// [`CrushCurve::force_at`] from 0 to d (so that f = dU/dd holds exactly between the
-    /// samples, which the work-conjugate contact of the planar model needs); past the end the
-    /// last force is held.
-    pub fn energy_at(&self, d: f64) -> f64 {
-        if d <= 0.0 {
-            return 0.0;
-        }
-        let n = self.d.len() - 1;
-        let delta = self.available / n as f64;
-        let x = d / delta;
-        if x >= n as f64 {
-            return self.energy[n] + self.force[n] * (d - self.available);
-        }
-        let i = x.floor() as usize;
-        let w = (x - i as f64) * delta;
-        let slope = (self.force[i + 1] - self.force[i]) / delta;
-        self.energy[i] + self.force[i] * w + 0.5 * slope * w * w
-    }
-
     /// Tangent df/dd of the piecewise-linear curve at total crush `d` (N/m): the slope of the
     /// sample interval holding d (the last interval past the end).
     pub fn tangent_at(&self, d: f64) -> f64 {

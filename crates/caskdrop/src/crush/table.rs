@@ -254,27 +254,6 @@ impl LimiterModel for CrushTable {
         self.unloading_stiffness
     }
 
-    /// U = lerp over theta of each curve's exact integral of its piecewise-linear force, so
-    /// that dU/dd is [`LimiterModel::static_force`] exactly.
-    fn crush_energy(&self, theta: f64, crush: f64) -> f64 {
-        if crush <= 0.0 {
-            return 0.0;
-        }
-        self.lerp(theta, |c| c.energy_at(crush))
-    }
-
-    /// dU/dtheta of the same interpolant: (U_{j+1} - U_j) / h on the interval holding theta
-    /// (the last interval at and past the table's end, the first before its start).
-    fn crush_energy_slope(&self, theta: f64, crush: f64) -> f64 {
-        let n = self.thetas.len();
-        if n < 2 || crush <= 0.0 {
-            return 0.0;
-        }
-        let h = (self.thetas[n - 1] - self.thetas[0]) / (n - 1) as f64;
-        let i = (((theta - self.thetas[0]) / h).floor().max(0.0) as usize).min(n - 2);
-        (self.curves[i + 1].energy_at(crush) - self.curves[i].energy_at(crush)) / h
-    }
-
     fn force_tangent(&self, theta: f64, crush: f64) -> f64 {
         self.lerp(theta, |c| c.tangent_at(crush))
     }

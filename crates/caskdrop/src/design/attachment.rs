@@ -1,15 +1,16 @@
 //! Attachment demand (paper section 2, design objective ii: the limiter must not detach): the
-//! inertial load of each limiter, its mass times the rigid-body acceleration at its centroid,
-//! split into axial and transverse components of the package frame, against the deck's
-//! attachment capacity.
+//! inertial load of each limiter, its mass times the specific force (acceleration less gravity,
+//! what an accelerometer reads and what loads the attachment) at its centroid, split into axial
+//! and transverse components of the package frame, against the deck's attachment capacity.
 
 use crate::dynamics::{HistoryRow, Response};
 use crate::package::{Attachment, End, Package};
 use crate::units::G0;
 use serde::Serialize;
 
-/// Acceleration (m/s^2) of the point at axial coordinate `x` (m from the CG, towards the top
-/// end) of the rigid package, in the package frame: (axial, transverse).
+/// Specific force (m/s^2: acceleration less gravity, the accelerometer reading) at the point at
+/// axial coordinate `x` (m from the CG, towards the top end) of the rigid package, in the
+/// package frame: (axial, transverse). a_cg is the CG's reading (contact force over mass).
 ///
 /// World frame X horizontal towards the top end, Y up; phi > 0 with the top end lower, so the
 /// axis is e_a = (cos phi, -sin phi), the transverse direction e_t = (sin phi, cos phi) and the
@@ -22,7 +23,7 @@ use serde::Serialize;
 /// ```
 pub fn point_acceleration(row: &HistoryRow, x: f64) -> (f64, f64) {
     let (s, c) = row.phi.sin_cos();
-    let (ax, ay) = (row.ax_g * G0, row.ay_g * G0);
+    let (ax, ay) = (row.ax_g * G0, row.reading_g * G0);
     let axial = ax * c - ay * s - x * row.omega * row.omega;
     let transverse = ax * s + ay * c - x * row.alpha;
     (axial, transverse)
@@ -117,6 +118,7 @@ mod tests {
             vy: 0.0,
             ax_g,
             ay_g,
+            reading_g: ay_g,
             phi,
             omega,
             alpha,

@@ -1,17 +1,17 @@
 //! The planar model's contact law for one limiter, work-conjugate by construction
 //! (docs/method.md, "Work-conjugate contact").
 //!
-//! **Crushing (plastic).** At own angle theta and virgin approach D = S(theta) - Y (the depth of
-//! the target plane above the virgin envelope's lowest point, S the support depth below the CG,
-//! Y the CG height), the static resistance derives from the crush energy
-//! U(theta, D) = integral_0^D f(theta, s) ds. As a potential of the body's position (Y, theta)
-//! it gives the vertical force f = dU/dD and the moment about the CG
-//! dU/dtheta|_Y = f S'(theta) + U_theta: the force acts at the horizontal offset
-//! a = S' + U_theta / f, the pressure centroid of the footprint (for one crush strength, U is the
-//! strength times the interpenetration volume, whose theta-derivative at fixed D is the area's
-//! first moment about the lowest point). The dynamic multiplier z scales both, so the crushing
-//! power is z f v_a, v_a = a theta' - Y' the approach rate where the force acts: it is >= 0
-//! while crushing, and the crush turns (becomes unloading) where v_a falls through zero.
+//! **Crushing (plastic).** At own angle theta the force is F = z f(theta, c), acting at the
+//! footprint's pressure centroid (the line of action a, horizontal offset from the CG), where c
+//! is the crush *measured at the line of action*: c is integrated from the approach rate there,
+//! v_a = a theta' - Y' (Y the CG height), so the crushing power is F v_a = F dc/dt: the work the
+//! force does is the plastic work, by construction. At a fixed angle c equals the virgin
+//! approach D = S(theta) - Y of the envelope's lowest point (S the support depth below the CG),
+//! the crush of the static curve. c never decreases while crushing; the crush turns (becomes
+//! unloading) where v_a falls through zero. (A force derived from the crush-energy potential
+//! U(theta, D) was tried first: its moment arm S' + U_theta / f misses the footprint centroid
+//! near the side drop, where U_theta is a secant across a kink, and wherever the inner interface
+//! crushes, since U is then not a field of columns at the target.)
 //!
 //! **Memory of the crushed shape (elastic).** At the turn the limiter keeps a flat crushed
 //! *face*: the crush plane at that angle, pushed out by the springback F/k, over the chord of
@@ -22,8 +22,9 @@
 //! closed form from the clipped linear e(w), and V is their potential, so the elastic contact
 //! returns exactly what it stored. At the turn the face is flat on the target (e = F/k) and
 //! gives the crushing force at the crushing line of action: the contact is continuous.
-//! Crushing resumes when the face presses harder than the static curve at the current angle
-//! (z f(theta, D)), or when virgin material, not removed by the face's plane, touches.
+//! Crushing resumes when the face presses harder than the static curve at the current angle and
+//! the crush kept at the turn (z f(theta, c)), or when virgin material, not removed by the
+//! face's plane, touches (c then starts anew at zero).
 //!
 //! Own angles beyond +-90 deg are folded back (the limiter's section in the plane of motion is
 //! symmetric about the axis), with horizontal offsets mirrored.
@@ -66,17 +67,10 @@ impl View<'_> {
     }
 
     /// S'(theta): horizontal offset of the lowest point (m). At +-90 deg, where a flat end face
-    /// is square to the target, the one-sided value from inside [-90, 90] is taken, consistent
-    /// with the crush-energy slope of the table's last interval.
+    /// is square to the target, the one-sided value from inside [-90, 90] is taken.
     pub fn slope(&self, theta: f64) -> f64 {
         let (t, sg) = fold(theta);
-        let t = if t > FRAC_PI_2 - 1e-9 {
-            FRAC_PI_2 - 1e-9
-        } else if t < -FRAC_PI_2 + 1e-9 {
-            -FRAC_PI_2 + 1e-9
-        } else {
-            t
-        };
+        let t = t.clamp(-FRAC_PI_2 + 1e-9, FRAC_PI_2 - 1e-9);
         sg * self.lim.support_slope(t)
     }
 

@@ -55,38 +55,6 @@ pub trait LimiterModel: Send + Sync {
     /// (plastic memory: crush is permanent, unloading follows this line from the maximum).
     fn unloading_stiffness(&self) -> f64;
 
-    /// Static crush energy U(theta, d) = integral_0^d f(theta, s) ds (J): the work that crushes
-    /// the limiter to total crush `crush` at the fixed own angle `theta` (the area under the F-d
-    /// curve of paper section 4). The planar model derives the contact force *and its moment*
-    /// from this potential (docs/method.md, "Work-conjugate contact"), so it must be the exact
-    /// integral of [`LimiterModel::static_force`].
-    ///
-    /// The default is a 16-point Gauss-Legendre quadrature of `static_force` on [0, crush]
-    /// (exact for polynomial curves of degree up to 31); override it when the integral is known.
-    fn crush_energy(&self, theta: f64, crush: f64) -> f64 {
-        if crush <= 0.0 {
-            return 0.0;
-        }
-        let half = 0.5 * crush;
-        GAUSS_16
-            .iter()
-            .map(|&(x, w)| w * self.static_force(theta, half * (1.0 + x)))
-            .sum::<f64>()
-            * half
-    }
-
-    /// dU/d(theta) at fixed crush (J/rad), U the [`LimiterModel::crush_energy`]. With the support
-    /// slope it sets the moment of the contact force: the line of action lies at the horizontal
-    /// offset a = S'(theta) + U_theta / f from the CG (the pressure centroid of the footprint
-    /// for a uniform crush strength).
-    ///
-    /// The default is a central difference of `crush_energy` with step 1e-6 rad; it must be the
-    /// derivative of the same interpolant `crush_energy` uses.
-    fn crush_energy_slope(&self, theta: f64, crush: f64) -> f64 {
-        let h = 1e-6;
-        (self.crush_energy(theta + h, crush) - self.crush_energy(theta - h, crush)) / (2.0 * h)
-    }
-
     /// Tangent df/dd (N/m) of the static curve at own angle `theta` and crush `crush`: the
     /// unloading line is never softer than it (a softer line would return more energy than the
     /// curve stored). The default is a central difference with step 1e-7 of the crush scale.
@@ -108,23 +76,3 @@ pub trait LimiterModel: Send + Sync {
         (u, u)
     }
 }
-
-/// Nodes and weights of the 16-point Gauss-Legendre rule on [-1, 1].
-const GAUSS_16: [(f64, f64); 16] = [
-    (-0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
-    (-0.944_575_023_073_232_6, 0.062_253_523_938_647_9),
-    (-0.865_631_202_387_831_7, 0.095_158_511_682_492_8),
-    (-0.755_404_408_355_003_0, 0.124_628_971_255_533_9),
-    (-0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
-    (-0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
-    (-0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
-    (-0.095_012_509_837_637_4, 0.189_450_610_455_068_5),
-    (0.095_012_509_837_637_4, 0.189_450_610_455_068_5),
-    (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
-    (0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
-    (0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
-    (0.755_404_408_355_003_0, 0.124_628_971_255_533_9),
-    (0.865_631_202_387_831_7, 0.095_158_511_682_492_8),
-    (0.944_575_023_073_232_6, 0.062_253_523_938_647_9),
-    (0.989_400_934_991_649_9, 0.027_152_459_411_754_1),
-];
