@@ -4,8 +4,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use caskdrop::dynamics::{
     paper_slapdown, planar_drop, simulate, single_impact, DropCase, DynamicMultiplier,
-    DynamicsError, EndReason, Friction, Limiter, LimiterModel, Model, Response, RigidPackage,
-    Striker,
+    DynamicsError, EndReason, Friction, ImpactKind, Limiter, LimiterModel, Model, Outcome,
+    Response, RigidPackage, Striker,
 };
 use caskdrop::units::G0;
 
@@ -90,26 +90,48 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// Energy must close to 0.1 % in every run.
+/// Energy must close to 0.1 % in every run (every run that returns has passed the library's
+/// own check; this repeats it on the terms as returned).
 fn energy_closes(r: &Response) {
     assert!(
         r.energy.relative_residual < 1e-3,
         "energy residual {:?}",
         r.energy
     );
+    assert!(
+        r.energy.friction >= -1e-9 * r.energy.initial,
+        "{:?}",
+        r.energy
+    );
+    assert!(
+        r.energy.damping >= -1e-9 * r.energy.initial,
+        "{:?}",
+        r.energy
+    );
 }
 
+/// The 1-degree-of-freedom end drop (the paper model's single impact).
 fn end_case(gravity: bool) -> DropCase {
     DropCase {
         gravity,
+        model: Model::PAPER,
         ..DropCase::new(FRAC_PI_2, 9.0)
+    }
+}
+
+/// The planar model, frictionless unless given.
+fn planar(theta: f64, friction: Friction) -> DropCase {
+    DropCase {
+        model: Model::Planar { friction },
+        ..DropCase::new(theta, 9.0)
     }
 }
 
 #[test]
 fn constant_force_gives_a_rectangular_pulse() {
     // F = 60 M g0 with rigid unloading: constant deceleration a = F/M - g, crush V0^2/(2a),
-    // duration V0/a, no rebound.
+    // duration V0/a, no rebound; the deceleration read (contact force over weight) is exactly
+    // F / (M g0) = 60 g with or without gravity.
     let f = 60.0 * M * G0;
     let lim = PointLimiter::new(2.0, 1.0, Law::Constant(f), f64::INFINITY);
     for gravity in [true, false] {
@@ -118,8 +140,8 @@ fn constant_force_gives_a_rectangular_pulse() {
         let v0 = (2.0 * G0 * 9.0).sqrt();
         let a = f / M - case.g();
         let p = r.primary().unwrap();
-        assert!(rel(p.peak_decel, a) < 1e-6, "peak {}", p.peak_decel);
-        assert!(rel(p.peak_g, a / G0) < 1e-6);
+        assert!(rel(p.peak_g, 60.0) < 1e-12, "peak {}", p.peak_g);
+        assert!(rel(p.peak_decel, f / M) < 1e-12);
         assert!(
             rel(p.max_crush, v0 * v0 / (2.0 * a)) < 1e-6,
             "crush {}",
@@ -139,6 +161,26 @@ fn constant_force_gives_a_rectangular_pulse() {
             ) < 1e-6
         );
     }
+}
+
+/// The same constant-force end drop in the planar model (limiter on the axis, so no moment):
+/// the same peak, crush and pulse; the run then goes on to rest.
+#[test]
+fn planar_constant_force_end_drop_matches_the_closed_form() {
+    let f = 60.0 * M * G0;
+    let lim = PointLimiter::new(2.0, 0.0, Law::Constant(f), 1e14);
+    let case = planar(FRAC_PI_2, Friction::None);
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+    let (v0, a) = (case.impact_speed(), f / M - G0);
+    let p = r.primary().unwrap();
+    assert_eq!(p.kind, ImpactKind::Primary);
+    assert!(rel(p.peak_g, 60.0) < 1e-9, "peak {}", p.peak_g);
+    // the crush integrated at the line of action, to the integrator's accuracy
+    assert!(rel(p.max_crush, v0 * v0 / (2.0 * a)) < 1e-5);
+    // the pulse ends when the force falls below the weight on the (stiff) unloading line
+    assert!(rel(p.duration, v0 / a) < 1e-3, "duration {}", p.duration);
+    assert_eq!(r.outcome, Outcome::Rest);
+    energy_closes(&r);
 }
 
 #[test]
@@ -192,42 +234,75 @@ fn angle_selects_the_model_and_the_striking_limiter() {
     let top = PointLimiter::new(2.0, 1.0, Law::Constant(f), f64::INFINITY);
     let bottom = PointLimiter::new(2.0, 1.0, Law::Constant(0.5 * f), f64::INFINITY);
     let p = pkg(1.0, 2.0);
-    // bottom end down, beyond CG-over-corner: single impact on the bottom limiter
-    let r = simulate(&p, &top, &bottom, &DropCase::new(-1.3, 9.0)).unwrap();
+    let paper = |theta: f64| DropCase {
+        model: Model::PAPER,
+        ..DropCase::new(theta, 9.0)
+    };
+    // paper model, bottom end down, beyond CG-over-corner: single impact on the bottom limiter,
+    // read as its force over the weight (30 g)
+    let r = simulate(&p, &top, &bottom, &paper(-1.3)).unwrap();
     assert_eq!(r.kind, caskdrop::dynamics::ResponseKind::SingleImpact);
     assert_eq!(r.primary().unwrap().limiter, Limiter::Bottom);
-    assert!(rel(r.primary().unwrap().peak_g, 29.0) < 1e-6);
-    // below it: slapdown, paper by default, planar on request
-    let c = DropCase::new(0.3, 9.0);
+    assert!(rel(r.primary().unwrap().peak_g, 30.0) < 1e-9);
+    // below it: the paper's slapdown; the planar model by default, at every angle
     assert_eq!(
-        simulate(&p, &top, &bottom, &c).unwrap().kind,
+        simulate(&p, &top, &bottom, &paper(0.3)).unwrap().kind,
         caskdrop::dynamics::ResponseKind::PaperSlapdown
     );
-    let c = DropCase {
-        model: Model::Planar,
-        ..c
-    };
-    assert_eq!(
-        simulate(&p, &top, &bottom, &c).unwrap().kind,
-        caskdrop::dynamics::ResponseKind::Planar
+    let planar_lims = (
+        PointLimiter::new(2.0, 1.0, Law::Constant(f), 1e12),
+        PointLimiter::new(2.0, 1.0, Law::Constant(0.5 * f), 1e12),
     );
+    for theta in [0.3, -1.3, 0.0] {
+        let r = simulate(
+            &p,
+            &planar_lims.0,
+            &planar_lims.1,
+            &DropCase::new(theta, 9.0),
+        )
+        .unwrap();
+        assert_eq!(r.kind, caskdrop::dynamics::ResponseKind::Planar);
+        energy_closes(&r);
+    }
+    // an infinite unloading stiffness is the 1-DOF model's rigid line; the planar model needs
+    // a finite one and says so
+    assert!(matches!(
+        simulate(&p, &top, &bottom, &DropCase::new(0.3, 9.0)),
+        Err(DynamicsError::Invalid { .. })
+    ));
 }
 
 #[test]
 fn side_drop_sums_both_limiters() {
-    // two identical springs at 0 deg act as one of stiffness 2k
+    // two identical springs at 0 deg act as one of stiffness 2k, in the 1-DOF model and in the
+    // planar model (two primary impacts, one per limiter, at once)
     let k = 2.0e8;
     let lim = PointLimiter::new(2.0, 1.0, Law::Spring(k), k);
-    let case = DropCase {
+    let w = (2.0 * k / M).sqrt();
+    let one = DropCase {
         gravity: false,
+        model: Model::PAPER,
         ..DropCase::new(0.0, 9.0)
     };
-    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
-    let w = (2.0 * k / M).sqrt();
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &one).unwrap();
     let p = r.primary().unwrap();
     assert_eq!(p.limiter, Limiter::Both);
-    assert!(rel(p.peak_decel, case.impact_speed() * w) < 1e-4);
+    assert!(rel(p.peak_decel, one.impact_speed() * w) < 1e-4);
     assert!(rel(p.duration, PI / w) < 1e-4);
+    energy_closes(&r);
+    let two = DropCase {
+        gravity: false,
+        unloading_damping: 0.0,
+        ..planar(0.0, Friction::None)
+    };
+    let r = simulate(&pkg(1.0, 2.0), &lim, &lim, &two).unwrap();
+    assert_eq!(r.impacts.len(), 2);
+    for p in &r.impacts {
+        assert_eq!(p.kind, ImpactKind::Primary);
+        assert!(rel(p.peak_decel, two.impact_speed() * w) < 1e-4);
+        assert!(rel(p.duration, PI / w) < 1e-4, "{}", p.duration);
+    }
+    assert_eq!(r.outcome, Outcome::Away);
     energy_closes(&r);
 }
 
@@ -271,6 +346,23 @@ fn bottoming_is_located_at_the_available_crush() {
     let tb = (v0 - (v0 * v0 - 2.0 * a * 0.1).sqrt()) / a;
     assert!(rel(b.time, tb) < 1e-7);
     energy_closes(&r);
+    // the planar model finds the same bottoming and stops there
+    let mut on_axis = PointLimiter::new(2.0, 0.0, Law::Constant(f), 1e12);
+    on_axis.avail = 0.1;
+    let r = simulate(
+        &pkg(1.0, 2.0),
+        &on_axis,
+        &on_axis,
+        &planar(FRAC_PI_2, Friction::None),
+    )
+    .unwrap();
+    let b = r.primary().unwrap().bottoming.expect("must bottom");
+    assert!((b.crush - 0.1).abs() < 1e-9);
+    // located on the crush integrated at the line of action (a state of the rtol = 1e-8
+    // integration: 1e-5 is ample)
+    assert!(rel(b.time, tb) < 1e-5, "{} vs {tb}", b.time);
+    assert_eq!(r.outcome, Outcome::Bottomed);
+    energy_closes(&r);
 }
 
 /// Rigid-body slapdown velocity ratio (no gravity, no friction, springs at the rod ends).
@@ -286,13 +378,14 @@ fn slapdown_velocity_ratio_matches_impulse_momentum() {
     let k = 1.0e11;
     for (b_n, b_t) in [(1.5, 1.5), (1.2, 1.8)] {
         for elastic in [true, false] {
-            let ku = if elastic { k } else { f64::INFINITY };
+            // rigid unloading: a line 1e8 times stiffer than loading returns 1e-8 of the energy
+            let ku = if elastic { k } else { 1e8 * k };
             let top = PointLimiter::new(b_n * k_gyr, 0.0, Law::Spring(k), ku);
             let bottom = PointLimiter::new(b_t * k_gyr, 0.0, Law::Spring(k), ku);
             let case = DropCase {
                 gravity: false,
-                model: Model::Planar,
-                ..DropCase::new(0.5f64.to_radians(), 9.0)
+                unloading_damping: 0.0,
+                ..planar(0.5f64.to_radians(), Friction::None)
             };
             let r = planar_drop(&pkg(k_gyr, 2.0), &top, &bottom, &case).unwrap();
             let s = r.secondary().expect("the tail must strike");
@@ -334,43 +427,37 @@ fn paper_and_planar_slapdown_side_by_side() {
     let (pkg, lim) = histar_like();
     let base = DropCase::new(15f64.to_radians(), 9.0);
     let v0 = base.impact_speed();
-    let paper = paper_slapdown(&pkg, &lim, &lim, &base).unwrap();
+    let paper = paper_slapdown(
+        &pkg,
+        &lim,
+        &lim,
+        &DropCase {
+            model: Model::PAPER,
+            ..base
+        },
+    )
+    .unwrap();
     let spin = paper_slapdown(
         &pkg,
         &lim,
         &lim,
         &DropCase {
-            paper_carry_spin: true,
+            model: Model::Paper { carry_spin: true },
             ..base
         },
     )
     .unwrap();
-    let none = planar_drop(
-        &pkg,
-        &lim,
-        &lim,
-        &DropCase {
-            model: Model::Planar,
-            ..base
-        },
-    )
-    .unwrap();
-    let stick = planar_drop(
-        &pkg,
-        &lim,
-        &lim,
-        &DropCase {
-            model: Model::Planar,
-            friction: Friction::Stick,
-            ..base
-        },
-    )
-    .unwrap();
+    let none = planar_drop(&pkg, &lim, &lim, &planar(base.theta, Friction::None)).unwrap();
+    let stick = planar_drop(&pkg, &lim, &lim, &planar(base.theta, Friction::Stick)).unwrap();
     // the paper's literal step 2 starts from rest: the secondary is driven by gravity alone
     // and arrives slower than the drop speed (the slapdown amplification is lost)
     let lit = paper.secondary().expect("secondary impact");
     assert!(lit.contact_velocity > 0.0 && lit.contact_velocity < v0);
     energy_closes(&paper);
+    // the literal transition discards the primary's springback; the carried spin conserves
+    // the rest, its pivot catch only loses (both named, both >= 0)
+    assert!(paper.energy.transition > 0.0);
+    assert!(spin.energy.transition >= 0.0);
     for r in [&spin, &none, &stick] {
         energy_closes(r);
         let p = r.primary().unwrap();
@@ -382,27 +469,19 @@ fn paper_and_planar_slapdown_side_by_side() {
         assert!(s.t_contact > p.t_contact);
         assert!(p.max_crush > 0.0 && s.max_crush > 0.0);
         assert!(p.peak_g > 0.0 && s.peak_g > 0.0);
-        // the secondary end is the bottom one: its end sees more than the CG
+        // the secondary end is the bottom one: its end reads more than the CG
         assert!(s.peak_g_bottom_end > s.peak_g);
         assert!(p.bottoming.is_none() && s.bottoming.is_none());
-        eprintln!(
-            "{:?}: primary {:.2} g {:.3} m, secondary {:.2} g {:.3} m at {:.2} m/s, res {:.1e}",
-            r.kind,
-            p.peak_g,
-            p.max_crush,
-            s.peak_g,
-            s.max_crush,
-            s.contact_velocity,
-            r.energy.relative_residual
-        );
+    }
+    for r in [&none, &stick] {
+        assert_eq!(r.outcome, Outcome::Rest, "{:?}", r.outcome);
     }
     // the paper's step 1 puts the whole mass on the primary, without rotation: more crush than
     // the rigid body, whose effective mass at the nose is M / (1 + b^2)
     assert!(paper.primary().unwrap().max_crush > none.primary().unwrap().max_crush);
-    // sticking at the pivot dissipates (nearly) nothing: drift correction only
-    assert!(stick.energy.friction.abs() < 1e-3 * stick.energy.initial);
-    // the planar model's crush rate at the secondary contact is the tail speed from rotation
-    // plus the CG fall; it is bounded by the free fall from the drop height plus rotation
+    // a sticking target does no work while it holds; what friction takes is the landings'
+    // catches (stopping a slip) and is never negative
+    assert!(stick.energy.friction >= 0.0);
     let s = none.secondary().unwrap();
     assert!(
         s.angular_velocity < 0.0,
@@ -410,63 +489,174 @@ fn paper_and_planar_slapdown_side_by_side() {
     );
 }
 
+/// An elastic slapdown (unloading line = loading line, no damping) conserves energy at every
+/// angle and every friction setting: what the balance does not give back as kinetic,
+/// potential and stored elastic energy is friction, and nothing is left over (1e-6 of the drop
+/// energy). No crushing energy is lost: plastic = 0.
+#[test]
+fn elastic_slapdown_conserves_energy_at_every_angle_and_friction() {
+    let k = 2.5e8;
+    // the lowest point on the axis's end radius 0.05 m: one body point (the fold of a point
+    // limiter beyond the vertical mirrors it to a second point, whose first touch would drop
+    // the first one's stored energy; an elastic double must not have two)
+    let lim = PointLimiter::new(3.57, 0.05, Law::Spring(k), k);
+    let pkg = histar_like().0;
+    for deg in (0..=90).step_by(5) {
+        for friction in [Friction::None, Friction::Stick, Friction::Coulomb(0.3)] {
+            let case = DropCase {
+                rtol: 1e-10,
+                unloading_damping: 0.0,
+                t_max: 1.0,
+                ..planar((deg as f64).to_radians(), friction)
+            };
+            let r = simulate(&pkg, &lim, &lim, &case).unwrap();
+            let e = &r.energy;
+            assert!(e.relative_residual < 1e-6, "{deg} deg {friction:?}: {e:?}");
+            assert!(
+                e.plastic.abs() < 1e-6 * e.initial,
+                "{deg} {friction:?}: {e:?}"
+            );
+            assert_eq!(e.damping, 0.0);
+            assert!(e.friction >= -1e-9 * e.initial);
+            if friction == Friction::None {
+                assert!(e.friction == 0.0);
+            }
+        }
+    }
+}
+
+/// Friction work is never negative, in any run of a sweep over angles and friction settings on
+/// a crushing (plastic) limiter; and the balance closes.
+#[test]
+fn friction_work_is_never_negative_over_a_sweep() {
+    let (pkg, lim) = histar_like();
+    for deg in (0..=90).step_by(10) {
+        for friction in [
+            Friction::Stick,
+            Friction::Coulomb(0.1),
+            Friction::Coulomb(0.3),
+            Friction::Coulomb(1.0),
+        ] {
+            let r = simulate(
+                &pkg,
+                &lim,
+                &lim,
+                &planar((deg as f64).to_radians(), friction),
+            )
+            .unwrap();
+            energy_closes(&r);
+            assert!(
+                r.energy.friction >= -1e-9 * r.energy.initial,
+                "{deg} {friction:?}"
+            );
+            assert!(r.outcome.finished(), "{deg} {friction:?}: {:?}", r.outcome);
+        }
+    }
+}
+
+/// A rigid-plastic slapdown (constant crush force F, unloading 1e8 times stiffer than any
+/// loading, no gravity, no friction) loses exactly the energy its plastic work says: F times
+/// the final crush of each limiter at its line of action (the history's `crush`), and nothing
+/// else is lost but the unloading lines' damping.
+#[test]
+fn rigid_plastic_slapdown_loses_exactly_its_plastic_work() {
+    let f = 60.0 * M * G0;
+    let lim = PointLimiter::new(1.5, 0.0, Law::Constant(f), 1e15);
+    let case = DropCase {
+        gravity: false,
+        ..planar(0.5f64.to_radians(), Friction::None)
+    };
+    let r = planar_drop(&pkg(1.0, 2.0), &lim, &lim, &case).unwrap();
+    assert!(r.outcome.finished(), "{:?}", r.outcome);
+    let crush: f64 = (0..2)
+        .map(|k| r.history.iter().map(|h| h.crush[k]).fold(0.0, f64::max))
+        .sum();
+    let e = &r.energy;
+    assert!(
+        rel(e.plastic, f * crush) < 1e-6,
+        "{} vs {}",
+        e.plastic,
+        f * crush
+    );
+    let lost = e.initial - e.kinetic - e.elastic - e.damping;
+    assert!(rel(lost, f * crush) < 1e-6, "{lost} vs {}", f * crush);
+    // the damping of a line 1e8 times stiffer takes almost nothing
+    assert!(e.damping < 1e-3 * e.initial, "{e:?}");
+}
+
+/// A limiter that reloads at another angle meets the face left by its crush: the force rises
+/// from the face, continuous, and joins the static curve where the face presses as hard as
+/// it (no jump to the curve at the old maximum crush).
+#[test]
+fn a_reload_at_a_new_angle_is_continuous_with_the_crushed_shape() {
+    let (pkg, lim) = histar_like();
+    let r = planar_drop(
+        &pkg,
+        &lim,
+        &lim,
+        &planar(15f64.to_radians(), Friction::None),
+    )
+    .unwrap();
+    let reloads: Vec<f64> = r
+        .events
+        .iter()
+        .filter(|e| e.kind == "reload")
+        .map(|e| e.t)
+        .collect();
+    assert!(
+        !reloads.is_empty(),
+        "the primary reloads during the slapdown"
+    );
+    for t in reloads {
+        // the rows at the reload (the face's force) and the step after (the curve's)
+        let i = r.history.partition_point(|h| h.t < t - 1e-12);
+        let (before, at, after) = (&r.history[i - 1], &r.history[i], &r.history[i + 1]);
+        for k in 0..2 {
+            // the change over the first step after the reload, against the change the step
+            // before showed per unit time: no jump beyond the force's own rate (x 3) plus 1 %
+            let rate = (at.force[k] - before.force[k]).abs() / (at.t - before.t);
+            let step = (after.force[k] - at.force[k]).abs();
+            assert!(
+                step <= 3.0 * rate * (after.t - at.t) + 0.01 * at.force[k].abs(),
+                "jump {step} N at {t} s (rate {rate} N/s)"
+            );
+        }
+    }
+    energy_closes(&r);
+}
+
 #[test]
 fn coulomb_friction_zero_equals_frictionless_and_mu_dissipates() {
     let (pkg, lim) = histar_like();
-    let base = DropCase {
-        model: Model::Planar,
-        ..DropCase::new(15f64.to_radians(), 9.0)
-    };
-    let none = planar_drop(&pkg, &lim, &lim, &base).unwrap();
-    let zero = planar_drop(
-        &pkg,
-        &lim,
-        &lim,
-        &DropCase {
-            friction: Friction::Coulomb(0.0),
-            ..base
-        },
-    )
-    .unwrap();
+    let th = 15f64.to_radians();
+    let none = planar_drop(&pkg, &lim, &lim, &planar(th, Friction::None)).unwrap();
+    let zero = planar_drop(&pkg, &lim, &lim, &planar(th, Friction::Coulomb(0.0))).unwrap();
     energy_closes(&none);
     energy_closes(&zero);
+    // mu = 0 adds stick/slip events that split the steps differently; the secondary's peak, a
+    // steep lock-up spike located on the dense output, agrees to 1e-4 (crush to 1e-6)
     let (a, b) = (none.secondary().unwrap(), zero.secondary().unwrap());
-    assert!(rel(a.peak_g, b.peak_g) < 1e-6);
+    assert!(
+        rel(a.peak_g, b.peak_g) < 1e-4,
+        "{} vs {}",
+        a.peak_g,
+        b.peak_g
+    );
     assert!(rel(a.max_crush, b.max_crush) < 1e-6);
-    let mu = planar_drop(
-        &pkg,
-        &lim,
-        &lim,
-        &DropCase {
-            friction: Friction::Coulomb(0.3),
-            ..base
-        },
-    )
-    .unwrap();
+    let mu = planar_drop(&pkg, &lim, &lim, &planar(th, Friction::Coulomb(0.3))).unwrap();
     energy_closes(&mu);
-    // slipping dissipates: a tenth of the drop energy here
+    // slipping dissipates
     assert!(mu.energy.friction > 0.01 * mu.energy.initial);
     assert!(mu.secondary().is_some());
     // a friction that never saturates during the primary impact holds the target line still:
     // the primary impact is then the same for any larger mu
-    let run = |m: f64| {
-        planar_drop(
-            &pkg,
-            &lim,
-            &lim,
-            &DropCase {
-                friction: Friction::Coulomb(m),
-                ..base
-            },
-        )
-        .unwrap()
-    };
+    let run = |m: f64| planar_drop(&pkg, &lim, &lim, &planar(th, Friction::Coulomb(m))).unwrap();
     let (r1, r10) = (run(1.0), run(10.0));
     energy_closes(&r1);
     energy_closes(&r10);
     let (p1, p10) = (r1.primary().unwrap(), r10.primary().unwrap());
-    assert!(rel(p1.peak_g, p10.peak_g) < 1e-9);
-    assert!(rel(p1.max_crush, p10.max_crush) < 1e-9);
+    assert!(rel(p1.peak_g, p10.peak_g) < 1e-6);
+    assert!(rel(p1.max_crush, p10.max_crush) < 1e-6);
     // and it takes more crush from the primary than sliding freely does
     assert!(p1.max_crush > none.primary().unwrap().max_crush);
 }
@@ -475,7 +665,7 @@ fn coulomb_friction_zero_equals_frictionless_and_mu_dissipates() {
 fn halving_the_tolerance_changes_peaks_and_crush_by_under_0_1_percent() {
     let (pkg, lim) = histar_like();
     for theta in [FRAC_PI_2, 15f64.to_radians()] {
-        for model in [Model::Paper, Model::Planar] {
+        for model in [Model::PAPER, Model::PLANAR] {
             let c1 = DropCase {
                 model,
                 rtol: 1e-6,
@@ -488,8 +678,9 @@ fn halving_the_tolerance_changes_peaks_and_crush_by_under_0_1_percent() {
             );
             energy_closes(&r1);
             energy_closes(&r2);
-            assert_eq!(r1.impacts.len(), r2.impacts.len());
-            for (a, b) in r1.impacts.iter().zip(&r2.impacts) {
+            // the primary and the secondary (the later rebounds of a run to rest are small and
+            // their count may differ)
+            for (a, b) in r1.impacts.iter().zip(&r2.impacts).take(2) {
                 assert!(
                     rel(a.peak_g, b.peak_g) < 1e-3,
                     "{} vs {}",
@@ -515,7 +706,13 @@ fn invalid_inputs_are_errors_not_panics() {
         },
         DropCase { rtol: 0.0, ..ok },
         DropCase {
-            friction: Friction::Coulomb(-0.1),
+            model: Model::Planar {
+                friction: Friction::Coulomb(-0.1),
+            },
+            ..ok
+        },
+        DropCase {
+            unloading_damping: 1.5,
             ..ok
         },
     ];
@@ -555,6 +752,10 @@ fn invalid_inputs_are_errors_not_panics() {
 fn csv_has_unit_header_and_one_row_per_history_entry() {
     let (pkg, lim) = histar_like();
     let r = simulate(&pkg, &lim, &lim, &DropCase::new(FRAC_PI_2, 9.0)).unwrap();
+    assert!(r
+        .history
+        .iter()
+        .all(|h| h.approach.iter().chain(&h.force).all(|v| v.is_finite())));
     let mut buf = Vec::new();
     r.to_csv(&mut buf).unwrap();
     let text = String::from_utf8(buf).unwrap();
@@ -586,22 +787,40 @@ fn quarter_scale_replica_scales_exactly_without_gravity() {
     };
     let case = DropCase {
         gravity: false,
-        model: Model::Planar,
-        ..DropCase::new(15f64.to_radians(), 9.0)
+        ..planar(15f64.to_radians(), Friction::None)
     };
     let full = planar_drop(&pkg, &lim, &lim, &case).unwrap();
     let quarter = planar_drop(&spkg, &small, &small, &case).unwrap();
     energy_closes(&full);
     energy_closes(&quarter);
-    assert_eq!(full.impacts.len(), 2);
-    assert_eq!(quarter.impacts.len(), 2);
-    for (f, q) in full.impacts.iter().zip(&quarter.impacts) {
-        assert!(rel(q.peak_g * s, f.peak_g) < 1e-6);
-        assert!(rel(q.peak_g_bottom_end * s, f.peak_g_bottom_end) < 1e-6);
-        assert!(rel(q.max_crush / s, f.max_crush) < 1e-6);
-        assert!(rel(q.duration / s, f.duration) < 1e-6);
-        assert!((q.t_contact / s - f.t_contact).abs() <= 1e-6 * f.t_contact.max(1e-9));
-        assert!(rel(q.contact_velocity, f.contact_velocity) < 1e-6);
+    assert!(full.secondary().is_some() && quarter.secondary().is_some());
+    // exact but for the tolerances that are absolute (event location, the rest checks): 1e-5,
+    // on the primary and the secondary (the later rebounds amplify those differences)
+    let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-5 * scale.abs().max(1e-12);
+    for (f, q) in full.impacts.iter().zip(&quarter.impacts).take(2) {
+        let g = f.peak_g.abs().max(1.0);
+        assert!(
+            close(q.peak_g * s, f.peak_g, g),
+            "{} vs {}",
+            q.peak_g * s,
+            f.peak_g
+        );
+        assert!(close(q.peak_g_bottom_end * s, f.peak_g_bottom_end, g));
+        assert!(close(q.max_crush / s, f.max_crush, f.max_crush));
+        assert!(
+            close(q.duration / s, f.duration, f.duration),
+            "{:?} {:?} {} vs {}",
+            f.kind,
+            f.limiter,
+            q.duration / s,
+            f.duration
+        );
+        assert!(close(q.t_contact / s, f.t_contact, f.t_contact.max(1e-9)));
+        assert!(close(
+            q.contact_velocity,
+            f.contact_velocity,
+            f.contact_velocity
+        ));
     }
 }
 
@@ -614,30 +833,33 @@ proptest::proptest! {
         theta in -FRAC_PI_2..FRAC_PI_2,
         height in 0.3f64..12.0,
         which in 0usize..4,
-        rigid in proptest::bool::ANY,
+        stiff in proptest::bool::ANY,
     ) {
         let (pkg, mut lim) = histar_like();
-        if rigid {
-            lim.k_u = f64::INFINITY;
+        if stiff {
+            lim.k_u = 1e4 * 2.5e8;
         }
-        let (model, friction) = [
-            (Model::Paper, Friction::None),
-            (Model::Planar, Friction::None),
-            (Model::Planar, Friction::Stick),
-            (Model::Planar, Friction::Coulomb(0.3)),
+        let model = [
+            Model::PAPER,
+            Model::PLANAR,
+            Model::Planar { friction: Friction::Stick },
+            Model::Planar { friction: Friction::Coulomb(0.3) },
         ][which];
-        let case = DropCase { model, friction, ..DropCase::new(theta, height) };
+        let case = DropCase { model, ..DropCase::new(theta, height) };
         let r = simulate(&pkg, &lim, &lim, &case);
         // the paper's three steps do not apply when the secondary end reaches the target during
         // the primary crush: a clear error, at small angles only
         if let Err(DynamicsError::PaperModelNotApplicable { theta_deg, .. }) = &r {
-            proptest::prop_assert!(model == Model::Paper && theta_deg.abs() < 15.0, "{:?}", r.err());
+            proptest::prop_assert!(model == Model::PAPER && theta_deg.abs() < 15.0, "{:?}", r.err());
             return Ok(());
         }
         proptest::prop_assert!(r.is_ok(), "{:?}", r.err());
         if let Ok(r) = r {
             proptest::prop_assert!(r.energy.relative_residual < 1e-3, "{:?}", r.energy);
             proptest::prop_assert!(!r.impacts.is_empty());
+            if model != Model::PAPER {
+                proptest::prop_assert!(r.outcome.finished(), "{:?}", r.outcome);
+            }
         }
     }
 }

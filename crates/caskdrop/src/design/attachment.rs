@@ -123,6 +123,7 @@ mod tests {
             omega,
             alpha,
             approach: [0.0; 2],
+            crush: [0.0; 2],
             force: [0.0; 2],
         }
     }

@@ -218,10 +218,13 @@ impl Face {
     /// The face left by crushing at own angle `theta` to virgin approach `d` with force `f`
     /// (static x z(0)), line of action `arm`, unloading stiffness `k`: the crush plane pushed
     /// out by the springback f/k, over the largest chord of the footprint centred on the line of
-    /// action (at least 1 mm long).
+    /// action (at least 2e-4 of the support depth long).
     pub fn at_turn(view: &View<'_>, theta: f64, d: f64, f: f64, arm: f64, k: f64) -> Face {
         let (lo, hi) = view.extent(theta, d);
-        let b = (arm - lo).min(hi - arm).max(5e-4);
+        // at least a ten-thousandth of the support depth (a length that scales with the package)
+        let b = (arm - lo)
+            .min(hi - arm)
+            .max(1e-4 * view.support(theta).abs().max(1e-3));
         Face {
             theta_c: theta,
             rho: view.support(theta) - d + f / k,

@@ -635,6 +635,7 @@ fn row(sys: &Rot<'_>, t: f64, y: &[f64; 7], sgn: [f64; 2], xp: f64, y0c: f64) ->
         omega: om,
         alpha: k.phidd,
         approach: ap,
+        crush: ap.map(|a| a.max(0.0)),
         force: fp,
     }
 }

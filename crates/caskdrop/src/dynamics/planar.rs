@@ -38,8 +38,9 @@ use crate::units::G0;
 /// frequencies (hundreds of rad/s), so it only corrects integration drift.
 const BAUMGARTE: f64 = 20.0;
 
-/// Slip velocity (m/s) above which a stuck Coulomb contact slips.
-const STUCK_SLIP: f64 = 1e-6;
+/// Slip velocity (m/s) above which a stuck Coulomb contact is treated as slipping (a slip the
+/// no-slip control did not hold, e.g. after a force-free interval): far above its drift.
+const STUCK_SLIP: f64 = 1e-3;
 
 /// Interval (s) of the rest checks.
 const CHECK_DT: f64 = 0.01;
@@ -304,7 +305,7 @@ impl OdeSystem<12> for Sys<'_> {
             }
         };
         let rate = |i: usize| {
-            if self.lc[i].mode == Mode::Crushing && e.l[i].d > 0.0 {
+            if self.lc[i].mode == Mode::Crushing && e.l[i].d >= 0.0 {
                 e.l[i].va
             } else {
                 0.0
@@ -346,8 +347,11 @@ impl OdeSystem<12> for Sys<'_> {
                     match self.lc[i].face {
                         None => le.d,
                         Some(face) => {
-                            let intact =
-                                face.rho - self.views[i].support_point_depth(le.th, face.theta_c);
+                            // beyond a rounding tolerance: a face that is the lowest point
+                            // itself (a point limiter) is never "intact virgin material"
+                            let intact = face.rho
+                                - self.views[i].support_point_depth(le.th, face.theta_c)
+                                - 1e-9;
                             le.d.min(intact)
                         }
                     }
@@ -361,7 +365,9 @@ impl OdeSystem<12> for Sys<'_> {
                     };
                     e.l[i].d.max(c) - self.views[i].available(e.l[i].th)
                 }
-                Ev::PulseEnd(i) => e.l[i].f - self.pkg.mass * G0,
+                // the pulse is over when the force falls below the weight (with gravity off:
+                // to zero, the separation)
+                Ev::PulseEnd(i) => e.l[i].f - self.pkg.mass * self.g,
                 Ev::Unstick => match self.friction {
                     Friction::Coulomb(mu) => mu * e.normal - e.t_req.abs(),
                     _ => 1.0,
@@ -394,6 +400,10 @@ struct Open {
     summary: ImpactSummary,
     /// the crush has turned at least once (the pulse-end test is armed)
     turned: bool,
+    /// the impact was closed and resumed (a chattering contact): its end as first closed
+    resumed: Option<(f64, EndReason, Option<f64>, Option<f64>)>,
+    /// it crushed again (turned) since it resumed: then its pulse lasts to the new end
+    crushed_again: bool,
 }
 
 /// Bookkeeping of the run outside the integrated state.
@@ -496,6 +506,25 @@ impl<'a> Run<'a> {
 
     /// Open an impact on limiter i at time t.
     fn open_impact(&mut self, i: usize, t: f64, y: &[f64; 12], e: &Eval) {
+        // a contact within a tenth of its previous impact's duration after that impact ended is
+        // that impact going on (a pressed contact chattering on a stiff face), not a new one
+        if let Some(k) = (0..self.impacts.len())
+            .rev()
+            .find(|&k| self.impacts[k].limiter == i)
+        {
+            let s = &self.impacts[k].summary;
+            let ended = s.t_contact + s.duration;
+            if t - ended <= 0.1 * s.duration {
+                let resumed = (s.duration, s.end, s.rebound_velocity, s.restitution);
+                let o = &mut self.impacts[k];
+                if o.resumed.is_none() {
+                    o.resumed = Some(resumed);
+                }
+                o.crushed_again = false;
+                self.open[i] = Some(k);
+                return;
+            }
+        }
         let kind = if self.impacts.is_empty() || (t == 0.0 && !self.struck[i]) {
             ImpactKind::Primary
         } else if !self.struck[i] {
@@ -511,6 +540,8 @@ impl<'a> Run<'a> {
             limiter: i,
             summary: s,
             turned: false,
+            resumed: None,
+            crushed_again: false,
         });
         self.open[i] = Some(self.impacts.len() - 1);
     }
@@ -518,6 +549,17 @@ impl<'a> Run<'a> {
     /// Close limiter i's open impact at time t.
     fn close_impact(&mut self, i: usize, t: f64, end: EndReason, rebound: Option<f64>) {
         if let Some(k) = self.open[i].take() {
+            let o = &mut self.impacts[k];
+            if let (Some((d, e, r, c)), false) = (o.resumed, o.crushed_again) {
+                // chatter after the pulse, no further crush: the pulse is as first closed
+                if end != EndReason::Bottomed && end != EndReason::DidNotFinish {
+                    o.summary.duration = d;
+                    o.summary.end = e;
+                    o.summary.rebound_velocity = r;
+                    o.summary.restitution = c;
+                    return;
+                }
+            }
             let s = &mut self.impacts[k].summary;
             s.duration = t - s.t_contact;
             s.end = end;
@@ -670,6 +712,7 @@ impl<'a> Run<'a> {
                     * (k * face.b * face.b / 3.0 * self.pkg.inertia_cg).sqrt();
                 if let Some(o) = self.open[i] {
                     self.impacts[o].turned = true;
+                    self.impacts[o].crushed_again = true;
                 }
                 self.log(t, "turn", Some(i));
             }
@@ -947,6 +990,20 @@ pub fn planar_drop(
                 next_check = t + CHECK_DT;
                 // no contact left and none possible (no gravity)
                 let free = e.l.iter().all(|l| l.f <= 0.0);
+                // no gravity: the package has nothing left to do once no limiter pushes and it
+                // no longer moves (all the energy absorbed)
+                let stored: f64 = e.l.iter().map(|l| l.face.energy).sum();
+                if g == 0.0
+                    && run.lc.iter().all(|l| l.mode == Mode::Elastic)
+                    && kinetic(pkg, &y) + stored < 1e-6 * e0
+                {
+                    for i in 0..2 {
+                        if run.open[i].is_some() {
+                            run.close_impact(i, t, EndReason::Separation, None);
+                        }
+                    }
+                    break Outcome::Rest;
+                }
                 if free && g == 0.0 && y[4] > 0.0 && y[1] > reach {
                     for i in 0..2 {
                         if run.open[i].is_some() {
@@ -1082,6 +1139,7 @@ fn row(sys: &Sys<'_>, t: f64, y: &[f64; 12], y0c: f64) -> HistoryRow {
         omega: y[5],
         alpha: e.acc[2],
         approach: [e.l[0].d, e.l[1].d],
+        crush: [y[10], y[11]],
         force: [e.l[0].f, e.l[1].f],
     }
 }

@@ -325,6 +325,9 @@ pub struct HistoryRow {
     pub alpha: f64,
     /// approach (crush when positive) of the top and bottom limiters (m)
     pub approach: [f64; 2],
+    /// crush that sets each limiter's force (m): the crush measured at its line of action
+    /// (planar model; the approach for the other models), kept while it unloads
+    pub crush: [f64; 2],
     /// contact force of the top and bottom limiters (N)
     pub force: [f64; 2],
 }
@@ -380,6 +383,8 @@ impl Response {
             "alpha [rad/s^2]",
             "approach_top [m]",
             "approach_bottom [m]",
+            "crush_top [m]",
+            "crush_bottom [m]",
             "force_top [N]",
             "force_bottom [N]",
         ])?;
@@ -398,6 +403,8 @@ impl Response {
                 r.alpha,
                 r.approach[0],
                 r.approach[1],
+                r.crush[0],
+                r.crush[1],
                 r.force[0],
                 r.force[1],
             ];

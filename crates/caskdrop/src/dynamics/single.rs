@@ -499,6 +499,7 @@ fn row(sys: &Sys<'_, '_>, t: f64, y: &[f64; 6]) -> HistoryRow {
         omega: w,
         alpha: 0.0,
         approach: [y[0], if two { y[0] } else { 0.0 }],
+        crush: [y[0].max(0.0), if two { y[0].max(0.0) } else { 0.0 }],
         force: [f0, f1],
     }
 }
