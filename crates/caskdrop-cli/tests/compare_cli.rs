@@ -11,7 +11,11 @@ use std::process::Command;
 #[test]
 fn compare_a_synthetic_record_with_the_prediction() {
     let p = builtin_example().expect("example").scaled(0.25);
-    let (r, _) = run_drop(&p, 90.0, &DropOptions::default()).expect("drop");
+    let o = DropOptions {
+        model: caskdrop::dynamics::Model::PAPER,
+        ..DropOptions::default()
+    };
+    let (r, _) = run_drop(&p, 90.0, &o).expect("drop");
     let mut pulse = vec![(-0.004, 0.0)];
     pulse.extend(predicted_reading(&r, 0.0));
     let t_end = pulse.last().map_or(0.0, |q| q.0);
@@ -32,6 +36,8 @@ fn compare_a_synthetic_record_with_the_prediction() {
             file.to_str().expect("path"),
             "--theta",
             "90",
+            "--model",
+            "paper",
             "--scale",
             "0.25",
             "--filter",

@@ -25,15 +25,16 @@ fn end_drop_prints_a_summary_and_writes_the_history() {
         dir.to_str().expect("utf-8 path"),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("single"), "{out}");
+    assert!(out.contains("primary"), "{out}");
+    assert!(out.contains("the package comes to rest"), "{out}");
     assert!(out.contains("geometry inferred"));
     assert!(out.contains("energy [kip in]: initial"));
     let hist = std::fs::read_to_string(dir.join("history.csv")).expect("history written");
     let mut lines = hist.lines();
     assert!(lines.next().is_some_and(|h| h.starts_with("t [s],")));
-    // the deceleration column (ay [g]) reaches the printed peak's order: some row above 10 g
+    // the reading column (reading_cg [g]) reaches the printed peak's order: some row above 10 g
     let peak = lines
-        .filter_map(|l| l.split(',').nth(6).and_then(|v| v.parse::<f64>().ok()))
+        .filter_map(|l| l.split(',').nth(7).and_then(|v| v.parse::<f64>().ok()))
         .fold(0.0f64, f64::max);
     assert!(peak > 10.0, "peak ay in the history {peak}");
     assert!(dir.join("summary.json").exists());
@@ -59,7 +60,10 @@ fn slapdown_reports_both_impacts_and_the_secondary_contact() {
         out.contains("primary") && out.contains("secondary"),
         "{out}"
     );
-    assert!(out.contains("secondary end at first contact"));
+    assert!(
+        out.contains("Secondary Bottom impact at first contact"),
+        "{out}"
+    );
     assert!(out.contains("[mm]"));
 }
 

@@ -173,7 +173,10 @@ fn accel_at_and_paper_spin_options() {
         d.to_str().unwrap(),
     ]);
     assert!(ok, "{err}");
-    assert!(out.contains("deceleration at the impact end"), "{out}");
+    assert!(
+        out.contains("deceleration (contact force over weight) at the impact end"),
+        "{out}"
+    );
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("validation.json")).unwrap()).unwrap();
     assert_eq!(json["validation"]["accel_at"], "impact-end");
@@ -183,7 +186,7 @@ fn accel_at_and_paper_spin_options() {
         assert_eq!(p["decel_g"], p["decel_end_g"], "{}", c["id"]);
         assert!(p["decel_cg_g"].as_f64().unwrap() > 0.0);
     }
-    let (ok, out, err) = caskdrop(&["validate", "--paper-spin"]);
+    let (ok, out, err) = caskdrop(&["validate", "--model", "paper", "--paper-spin"]);
     assert!(ok, "{err}");
     assert!(out.contains("spin carried into step 2"), "{out}");
     let (ok, _, err) = caskdrop(&["validate", "--accel-at", "tip"]);
@@ -198,14 +201,22 @@ fn accel_at_and_paper_spin_options() {
         "zone.S,zone.S.lockup_strain",
         "--cases",
         "C",
+        "--model",
+        "paper",
         "--paper-spin",
         "--out",
         out_deck.to_str().unwrap(),
     ]);
     assert!(ok, "{out}\n{err}");
     let text = std::fs::read_to_string(&out_deck).unwrap();
-    assert!(text.contains("--friction none --paper-spin"), "{text}");
+    assert!(text.contains("--model paper --paper-spin"), "{text}");
     assert!(text.contains("lockup_strain = "), "{text}");
-    let (ok, _, err) = caskdrop(&["validate", out_deck.to_str().unwrap(), "--paper-spin"]);
+    let (ok, _, err) = caskdrop(&[
+        "validate",
+        out_deck.to_str().unwrap(),
+        "--model",
+        "paper",
+        "--paper-spin",
+    ]);
     assert!(ok, "{err}");
 }

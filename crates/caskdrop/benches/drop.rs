@@ -35,30 +35,30 @@ fn main() {
         t_tables * 1e3
     );
     let cases = [
-        ("end drop 90 deg", 90.0, Model::Paper, Friction::None),
+        ("end drop 90 deg", 90.0, Model::PAPER, Friction::None),
         (
             "CG over corner 67.5 deg",
             67.5,
-            Model::Paper,
+            Model::PAPER,
             Friction::None,
         ),
-        ("side drop 0 deg", 0.0, Model::Paper, Friction::None),
+        ("side drop 0 deg", 0.0, Model::PAPER, Friction::None),
         (
             "slapdown 15 deg, paper model",
             15.0,
-            Model::Paper,
+            Model::PAPER,
             Friction::None,
         ),
         (
             "slapdown 15 deg, planar, no friction",
             15.0,
-            Model::Planar,
+            Model::PLANAR,
             Friction::None,
         ),
         (
             "slapdown 15 deg, planar, stick",
             15.0,
-            Model::Planar,
+            Model::PLANAR,
             Friction::Stick,
         ),
     ];
@@ -80,7 +80,7 @@ fn main() {
             t.elapsed().as_secs_f64() / reps as f64 * 1e3
         );
     }
-    for model in [Model::Paper, Model::Planar] {
+    for model in [Model::PAPER, Model::PLANAR] {
         let oo = DropOptions { model, ..o };
         let t = Instant::now();
         // the paper model refuses the smallest angles (overlapping impacts): counted, not run

@@ -87,7 +87,7 @@ fn main() {
         simulate(&pkg, &lim, &lim, black_box(&end)).map_or(0, |r| r.rhs_evaluations)
     });
     let slap = DropCase {
-        model: Model::Planar,
+        model: Model::PLANAR,
         ..DropCase::new(15f64.to_radians(), 9.0)
     };
     time("slapdown 15 deg, planar, no friction", 1.0, || {
@@ -101,7 +101,7 @@ fn main() {
         simulate(&pkg, &lim, &lim, black_box(&stick)).map_or(0, |r| r.rhs_evaluations)
     });
     let paper = DropCase {
-        model: Model::Paper,
+        model: Model::PAPER,
         ..slap
     };
     time("slapdown 15 deg, paper three-step", 1.0, || {

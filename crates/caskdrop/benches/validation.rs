@@ -17,7 +17,7 @@ fn main() {
     let n = 3;
     let t0 = Instant::now();
     for _ in 0..n {
-        black_box(validate(&p, &tests, Model::Paper).expect("validate"));
+        black_box(validate(&p, &tests, Model::PAPER).expect("validate"));
     }
     let v = t0.elapsed().as_secs_f64() / n as f64;
     println!("validate (5 cases, quarter scale, areas built): {v:.3} s");

@@ -61,6 +61,7 @@ fn governing_cases_agree_with_individual_drops() {
             .primary
             .iter()
             .chain(pt.secondary.iter())
+            .chain(pt.later.iter())
             .map(|i| i.crush)
             .fold(f64::MIN, f64::max);
         assert!((crush1 - crush0).abs() <= 1e-4 * crush1);

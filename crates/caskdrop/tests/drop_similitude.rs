@@ -33,9 +33,9 @@ fn rel(a: f64, b: f64) -> f64 {
 #[test]
 fn quarter_scale_without_gravity_scales_exactly() {
     for (theta, model) in [
-        (90.0, Model::Paper),
-        (0.0, Model::Paper),
-        (15.0, Model::Planar),
+        (90.0, Model::PAPER),
+        (0.0, Model::PAPER),
+        (15.0, Model::PLANAR),
     ] {
         let full = impacts(theta, 1.0, false, model);
         let quarter = impacts(theta, S, false, model);
@@ -61,8 +61,8 @@ fn with_gravity_the_difference_is_the_gravity_effect() {
     // crush d: g d_f at full scale, g s d_f in the model (scaled up). The extra energy
     // g d_f (1 - s) is absorbed by extra crush at a force at least the mean force
     // M (V0^2 / 2 + g d_f) / d_f, so 0 < (d_f - d_q / s) / d_f <= (1 - s) d_f / (h + d_f).
-    let full = impacts(90.0, 1.0, true, Model::Paper);
-    let quarter = impacts(90.0, S, true, Model::Paper);
+    let full = impacts(90.0, 1.0, true, Model::PAPER);
+    let quarter = impacts(90.0, S, true, Model::PAPER);
     let (f, q) = (&full[0], &quarter[0]);
     let h = builtin_example().expect("built-in example").drop_height;
     let d_f = f.max_crush;

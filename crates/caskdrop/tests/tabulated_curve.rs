@@ -52,9 +52,10 @@ fn constant_tabulated_force_gives_the_rectangular_pulse() {
     let v0 = p.impact_speed();
     let ramp = 0.1 * INCH;
     let d = (0.5 * v0 * v0 - ramp * (0.5 * f / m - G0)) / decel + ramp;
-    // the rigid body's deceleration d2D/dt2 (paper section 6): F / M - g
+    // the deceleration read (contact force over weight): F / (M g0)
+    let reading = f / m / G0;
     assert!(
-        (imp.peak_g - decel / G0).abs() / (decel / G0) < 1e-3,
+        (imp.peak_g - reading).abs() / reading < 1e-3,
         "peak {} g",
         imp.peak_g
     );

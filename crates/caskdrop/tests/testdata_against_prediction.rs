@@ -13,7 +13,13 @@ use caskdrop::testdata::{
 fn synthetic_record_from_a_quarter_scale_end_drop() {
     let s = 0.25;
     let p = builtin_example().expect("example").scaled(s);
-    let (r, _) = run_drop(&p, 90.0, &DropOptions::default()).expect("drop");
+    // the single impact of the 1-DOF model (the planar model goes on to rest: the record would
+    // hold the rebounds and seconds of resting contact)
+    let o = DropOptions {
+        model: caskdrop::dynamics::Model::PAPER,
+        ..DropOptions::default()
+    };
+    let (r, _) = run_drop(&p, 90.0, &o).expect("drop");
     // the accelerometer reading at the CG, as tested, padded with free fall before and after
     // (the event ends at separation: the rebounding body reads 0)
     let mut pulse = vec![(-0.005, 0.0)];
@@ -57,10 +63,10 @@ fn synthetic_record_from_a_quarter_scale_end_drop() {
         "{:?}",
         c.curve
     );
-    // and against the truth, the unfiltered history at full size: peak (reading = deceleration
-    // + 1 g), velocity change V0 + rebound, contact-to-separation duration
+    // and against the truth, the unfiltered history at full size: peak (the reading, contact
+    // force over weight), velocity change V0 + rebound, contact-to-separation duration
     let imp = &r.impacts[0];
-    let truth_peak = (imp.peak_g + 1.0) * caskdrop::units::G0 * s;
+    let truth_peak = imp.peak_g * caskdrop::units::G0 * s;
     let truth_dv = p.impact_speed() + imp.rebound_velocity.unwrap_or(0.0).abs();
     let truth_dur = imp.duration / s;
     assert!(

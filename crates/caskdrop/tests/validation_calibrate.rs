@@ -24,7 +24,7 @@ fn synthetic(noise: &[f64]) -> TestsFile {
     let p = caskdrop::deck::builtin_example().unwrap();
     let mut tests = TestsFile::builtin().unwrap();
     let cases = plan_cases(&p, &tests, &TABLE1_IDS).unwrap();
-    let r = Runner::new(&p, cases, tests.test_scale(), Model::Paper).unwrap();
+    let r = Runner::new(&p, cases, tests.test_scale(), Model::PAPER).unwrap();
     let mut q = r.package.clone();
     for (n, v) in TRUTH {
         resolve(&p, n).unwrap().set(&mut q, v);
@@ -45,9 +45,11 @@ fn synthetic(noise: &[f64]) -> TestsFile {
     tests
 }
 
+/// The fit with the model the synthetic data were made with (the paper model: fast).
 fn spec() -> CalibrationSpec {
     CalibrationSpec {
         fit: TRUTH.iter().map(|(n, _)| n.to_string()).collect(),
+        model: Model::PAPER,
         ..CalibrationSpec::default()
     }
 }

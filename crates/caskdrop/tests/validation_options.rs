@@ -14,7 +14,7 @@ use caskdrop::validation::tests_file::{Readings, TestsFile, TABLE1_IDS};
 
 fn planar() -> DropOptions {
     DropOptions {
-        model: Model::Planar,
+        model: Model::PLANAR,
         ..DropOptions::default()
     }
 }
@@ -66,12 +66,16 @@ fn paper_spin_strengthens_the_paper_models_secondary_impact() {
     // 6.2 m/s, dynamics/paper.rs), so D2's deceleration grows; A, B, C (single impacts) stay.
     let p = caskdrop::deck::builtin_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
-    let lit = validate_at(&p, &tests, &DropOptions::default(), AccelAt::Cg).unwrap();
+    let paper = DropOptions {
+        model: Model::PAPER,
+        ..DropOptions::default()
+    };
+    let lit = validate_at(&p, &tests, &paper, AccelAt::Cg).unwrap();
     let spin = validate_at(
         &p,
         &tests,
         &DropOptions {
-            paper_carry_spin: true,
+            model: Model::Paper { carry_spin: true },
             ..DropOptions::default()
         },
         AccelAt::Cg,
@@ -183,7 +187,7 @@ fn per_zone_lockup_fit_recovers_a_synthetic_truth() {
     }
     let spec = CalibrationSpec {
         fit: truth.iter().map(|(n, _)| n.to_string()).collect(),
-        model: Model::Planar,
+        model: Model::PLANAR,
         ..CalibrationSpec::default()
     };
     let rep = calibrate(&p, &tests, &spec).unwrap();

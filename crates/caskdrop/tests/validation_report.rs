@@ -15,7 +15,7 @@ fn cell_number(s: &str) -> f64 {
 fn table_structure_and_every_number_is_computed() {
     let p = caskdrop::deck::builtin_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
-    let rep = validate(&p, &tests, Model::Paper).unwrap();
+    let rep = validate(&p, &tests, Model::PAPER).unwrap();
     let t = rep.table();
     assert_eq!(t.headers.len(), 9);
     assert_eq!(t.rows.len(), 5 * 3, "5 cases x 3 quantities");
@@ -70,8 +70,8 @@ fn changing_a_crush_strength_changes_the_predictions_only() {
     );
     assert_ne!(text, HISTAR100_TOML);
     let stronger = parse_deck(&text, "modified", None).unwrap();
-    let r0 = validate(&base, &tests, Model::Paper).unwrap();
-    let r1 = validate(&stronger, &tests, Model::Paper).unwrap();
+    let r0 = validate(&base, &tests, Model::PAPER).unwrap();
+    let r1 = validate(&stronger, &tests, Model::PAPER).unwrap();
     let (t0, t1) = (r0.table(), r1.table());
     // zone E (end core) carries the end drop: its deceleration rises, its crush falls
     let a0 = r0.cases[0].caskdrop.as_ref().unwrap();
@@ -104,7 +104,7 @@ fn similitude_differences_are_gravity_sized() {
     // of 1 g / (peak g) in deceleration (a few %), and much less in crush and duration.
     let p = caskdrop::deck::builtin_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
-    let (rows, t) = similitude(&p, &tests, Model::Paper).unwrap();
+    let (rows, t) = similitude(&p, &tests, Model::PAPER).unwrap();
     assert_eq!(rows.len(), 15);
     assert_eq!(t.rows.len(), 15);
     for r in rows
@@ -132,7 +132,7 @@ fn bottoming_is_shown_not_hidden() {
         1,
     );
     let weak = parse_deck(&text, "weak", None).unwrap();
-    let rep = validate(&weak, &TestsFile::builtin().unwrap(), Model::Paper).unwrap();
+    let rep = validate(&weak, &TestsFile::builtin().unwrap(), Model::PAPER).unwrap();
     let a = rep.cases[0].caskdrop.as_ref().unwrap();
     let b = a.bottoming_in.expect("the end drop bottoms out");
     assert!((b - 17.659).abs() < 0.01, "bottoming at {b} in");

@@ -89,7 +89,13 @@ impl CrushTable {
                 .map(|a| {
                     let o = Orientation::new(a.theta);
                     let ((s, r), (s2, r2)) = lim.geometry.envelope.support_points(o, 1e-9);
-                    let u = 0.5 * ((s + s2) * o.cos - (r + r2) * o.sin);
+                    // an end face square to the target (90 deg) is lowest on both sides of the
+                    // axis: its centre is on the axis
+                    let u = if o.cos.abs() < 1e-9 {
+                        0.5 * (s + s2) * o.cos
+                    } else {
+                        0.5 * ((s + s2) * o.cos - (r + r2) * o.sin)
+                    };
                     CrushCurve::from_tabulated(a.theta, a.available, u, t, a.steps)
                 })
                 .collect(),

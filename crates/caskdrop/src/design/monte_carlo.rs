@@ -55,6 +55,12 @@ impl<M: LimiterModel> LimiterModel for ScaledLimiter<'_, M> {
     fn unloading_stiffness(&self) -> f64 {
         self.inner.unloading_stiffness()
     }
+    fn force_tangent(&self, theta: f64, crush: f64) -> f64 {
+        self.factor * self.inner.force_tangent(theta, crush)
+    }
+    fn footprint_extent(&self, theta: f64, crush: f64) -> (f64, f64) {
+        self.inner.footprint_extent(theta, crush)
+    }
 }
 
 /// One Monte Carlo sample.
@@ -175,7 +181,11 @@ pub fn wilson(k: usize, n: usize, z: f64) -> (f64, f64) {
     let den = 1.0 + z2 / nf;
     let centre = (p + z2 / (2.0 * nf)) / den;
     let half = z / den * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt();
-    ((centre - half).max(0.0), (centre + half).min(1.0))
+    // k = 0 and k = n give an end at p exactly in exact arithmetic: keep it so under rounding
+    (
+        (centre - half).max(0.0).min(p),
+        (centre + half).min(1.0).max(p),
+    )
 }
 
 /// Estimated probability of exceeding a limit.
@@ -329,6 +339,7 @@ impl Study {
                     .primary
                     .iter()
                     .chain(dp.secondary.iter())
+                    .chain(dp.later.iter())
                     .map(|i| i.crush)
                     .fold(f64::NEG_INFINITY, f64::max);
                 out.bottoming = dp.bottoming;

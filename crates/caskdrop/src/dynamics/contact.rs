@@ -170,7 +170,10 @@ impl Contact {
                 let z0 = lim.dynamic_factor(theta, self.d_max, 0.0);
                 self.f_max = z0 * lim.static_force(theta, self.d_max);
                 // never softer than the curve: a softer line would return more than it stored
-                let tangent = z0 * lim.force_tangent(theta, self.d_max);
+                // (and no softer than the secant F / d, so that a plateau's springback
+                // F^2 / (2 k) stays within F d / 2)
+                let tangent = (z0 * lim.force_tangent(theta, self.d_max))
+                    .max(self.f_max / self.d_max.max(1e-12));
                 self.k_u = if tangent > self.k_deck {
                     tangent
                 } else {

@@ -420,7 +420,10 @@ pub fn paper_slapdown(
         rhs += sys.count.get();
         for s in &seg.steps {
             let ys = s.eval(s.t1());
-            history.push(row(&sys, s.t1(), &ys, sgn, pivot_world.0, y0c));
+            // one row per time (a zero-length step at an event would repeat one)
+            if history.last().is_none_or(|h: &HistoryRow| h.t < s.t1()) {
+                history.push(row(&sys, s.t1(), &ys, sgn, pivot_world.0, y0c));
+            }
             let k = sys.kin(&ys);
             if step3 && k.d[1] > sec.max_crush {
                 sec.max_crush = k.d[1];

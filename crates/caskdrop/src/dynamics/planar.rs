@@ -431,6 +431,9 @@ struct Run<'a> {
     left_at_turns: f64,
     /// friction work of the stick impulses (J)
     impulse_loss: f64,
+    /// each limiter's crushing work (state 6 + i) at the start of its crushing phase, less
+    /// the elastic energy it carried in (J)
+    phase_start: [f64; 2],
 }
 
 impl<'a> Run<'a> {
@@ -621,11 +624,19 @@ impl<'a> Run<'a> {
 
     /// The stiffness of the unloading line after a turn at (theta, d): the deck's, or the
     /// curve's tangent times z(0) if that is stiffer (a warning then).
-    fn unloading_k(&mut self, i: usize, th: f64, d: f64) -> f64 {
+    fn unloading_k(&mut self, i: usize, th: f64, d: f64, f: f64, work: f64) -> f64 {
         let v = &self.views[i];
         let tangent = v.z(th, d, 0.0) * v.tangent(th, d);
+        // and stiff enough that the line stores no more than the phase's crushing did:
+        // F^2 / (2 k) <= W
+        let by_work = if work > 0.0 {
+            f * f / (2.0 * work)
+        } else {
+            0.0
+        };
+        let needed = tangent.max(by_work);
         let k = self.k_deck[i];
-        if tangent > k {
+        if needed > k {
             if !self
                 .warnings
                 .iter()
@@ -634,18 +645,19 @@ impl<'a> Run<'a> {
                 self.warnings.push(Warning::UnloadingStiffened {
                     limiter: Self::label(i),
                     deck: k,
-                    used: tangent,
+                    used: needed,
                 });
             }
-            tangent
+            needed
         } else {
             k
         }
     }
 
     /// Start a crushing phase of limiter i (first contact, reload or virgin touch).
-    fn start_crushing(&mut self, i: usize, e: &Eval) {
+    fn start_crushing(&mut self, i: usize, y: &[f64; 12], e: &Eval) {
         self.carried_in += e.l[i].face.energy;
+        self.phase_start[i] = y[6 + i] - e.l[i].face.energy;
         self.lc[i].mode = Mode::Crushing;
         self.lc[i].face = None;
     }
@@ -698,8 +710,9 @@ impl<'a> Run<'a> {
             Ev::Turn(i) => {
                 let le = e.l[i];
                 let c = y[10 + i];
-                let k = self.unloading_k(i, le.th, c);
                 let f = self.views[i].z(le.th, c, 0.0) * le.f_static;
+                let work = y[6 + i] - self.phase_start[i];
+                let k = self.unloading_k(i, le.th, c, f, work);
                 let arm = le.h * sigma(i);
                 let face = Face::at_turn(&self.views[i], le.th, le.d, f, arm, k);
                 self.left_at_turns += f * f / (2.0 * k);
@@ -727,7 +740,7 @@ impl<'a> Run<'a> {
                     // virgin material: the crush starts anew where it touches
                     y[10 + i] = 0.0;
                 }
-                self.start_crushing(i, e);
+                self.start_crushing(i, y, e);
                 let name = if matches!(ev, Ev::Reload(_)) {
                     "reload"
                 } else {
@@ -919,6 +932,7 @@ pub fn planar_drop(
         carried_in: 0.0,
         left_at_turns: 0.0,
         impulse_loss: 0.0,
+        phase_start: [0.0; 2],
     };
     let mut y = [0.0, y0c, th0, 0.0, -v0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let mut t = 0.0;
@@ -926,7 +940,7 @@ pub fn planar_drop(
     {
         let e = run.sys()?.eval(&y);
         for &i in &starters {
-            run.start_crushing(i, &e);
+            run.start_crushing(i, &y, &e);
             run.open_impact(i, 0.0, &y, &e);
             run.log(0.0, "contact", Some(i));
         }
@@ -966,7 +980,10 @@ pub fn planar_drop(
         total_steps += seg.steps.len();
         for s in &seg.steps {
             let ys = s.eval(s.t1());
-            history.push(row(&sys, s.t1(), &ys, y0c));
+            // one row per time (a zero-length step at an event would repeat one)
+            if history.last().is_none_or(|h: &HistoryRow| h.t < s.t1()) {
+                history.push(row(&sys, s.t1(), &ys, y0c));
+            }
             run.track(&sys.eval(&ys));
         }
         run.peaks(&sys, &seg.steps);
@@ -1063,29 +1080,21 @@ pub fn planar_drop(
             }
         }
     }
-    history.push(row(&run.sys()?, t, &y, y0c));
+    if history.last().is_none_or(|h| h.t < t) {
+        history.push(row(&run.sys()?, t, &y, y0c));
+    }
     // energy, each term on its own
     let sys = run.sys()?;
     let e = sys.eval(&y);
-    let mut elastic = 0.0;
-    let mut recoverable_now = 0.0;
-    for i in 0..2 {
-        match run.lc[i].mode {
-            Mode::Elastic => elastic += e.l[i].face.energy,
-            Mode::Crushing => {
-                let k = run.k_deck[i].max(
-                    run.views[i].z(e.l[i].th, e.l[i].d, 0.0)
-                        * run.views[i].tangent(e.l[i].th, e.l[i].d),
-                );
-                let r = e.l[i].f * e.l[i].f / (2.0 * k);
-                elastic += r;
-                recoverable_now += r;
-            }
-        }
-    }
+    // a run that stops while a limiter crushes (bottoming) counts that crushing work as
+    // plastic: what the crushed honeycomb would give back is what follows, not modelled
+    let elastic: f64 = (0..2)
+        .filter(|&i| run.lc[i].mode == Mode::Elastic)
+        .map(|i| e.l[i].face.energy)
+        .sum();
     let energy = EnergyBalance {
         initial: e0,
-        plastic: y[6] + y[7] + run.carried_in - run.left_at_turns - recoverable_now,
+        plastic: y[6] + y[7] + run.carried_in - run.left_at_turns,
         elastic,
         damping: y[8],
         kinetic: kinetic(pkg, &y),

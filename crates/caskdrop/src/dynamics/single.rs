@@ -312,7 +312,10 @@ pub(crate) fn run(
         rhs += sys.count.get();
         for s in &seg.steps {
             let ys = s.eval(s.t1());
-            history.push(row(&sys, s.t1(), &ys));
+            // one row per time (a zero-length step at an event would repeat one)
+            if history.last().is_none_or(|h: &HistoryRow| h.t < s.t1()) {
+                history.push(row(&sys, s.t1(), &ys));
+            }
             max_crush = max_crush.max(ys[0]);
         }
         if let Some((tp, _, a)) = max_over(&seg.steps, |_, yy| sys.total_force(yy[0], yy[1]) / mass)
@@ -389,23 +392,11 @@ pub(crate) fn run(
     let forces: Vec<f64> = (0..contacts.len())
         .map(|i| contacts[i].force(strikers[i].model, strikers[i].theta, y[0], y[1]))
         .collect();
+    // a run that stops while crushing (bottoming, the paper's step end) counts the crushing
+    // work as plastic: what the crushed honeycomb would give back is what follows
     let elastic: f64 = (0..contacts.len())
-        .map(|i| match contacts[i].phase {
-            Phase::Elastic => contacts[i].elastic_energy(forces[i]),
-            // still crushing: what the unloading line would give back now
-            Phase::Plastic => {
-                let s = &strikers[i];
-                let z0 = s.model.dynamic_factor(s.theta, y[0], 0.0);
-                let k = contacts[i]
-                    .k_deck
-                    .max(z0 * s.model.force_tangent(s.theta, y[0].max(0.0)));
-                if k.is_finite() {
-                    forces[i] * forces[i] / (2.0 * k)
-                } else {
-                    0.0
-                }
-            }
-        })
+        .filter(|&i| contacts[i].phase == Phase::Elastic)
+        .map(|i| contacts[i].elastic_energy(forces[i]))
         .sum();
     let (v_cg, w) = sys.motion(&y);
     let kinetic = 0.5 * mass * v_cg * v_cg + spin.map_or(0.0, |i| 0.5 * i * w * w);

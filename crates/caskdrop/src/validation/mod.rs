@@ -13,7 +13,7 @@
 //! use caskdrop::validation::{report::validate, tests_file::TestsFile};
 //! let package = caskdrop::deck::builtin_example().unwrap();
 //! let tests = TestsFile::builtin().unwrap();
-//! let report = validate(&package, &tests, caskdrop::dynamics::Model::Paper).unwrap();
+//! let report = validate(&package, &tests, caskdrop::dynamics::Model::PAPER).unwrap();
 //! println!("{}", report.table().to_text());
 //! ```
 
