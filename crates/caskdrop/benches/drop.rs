@@ -34,41 +34,25 @@ fn main() {
         "  F-d curves from the areas (181 angles):                  {:8.1} ms",
         t_tables * 1e3
     );
+    let planar = |friction| Model::Planar { friction };
     let cases = [
-        ("end drop 90 deg", 90.0, Model::PAPER, Friction::None),
-        (
-            "CG over corner 67.5 deg",
-            67.5,
-            Model::PAPER,
-            Friction::None,
-        ),
-        ("side drop 0 deg", 0.0, Model::PAPER, Friction::None),
-        (
-            "slapdown 15 deg, paper model",
-            15.0,
-            Model::PAPER,
-            Friction::None,
-        ),
-        (
-            "slapdown 15 deg, planar, no friction",
-            15.0,
-            Model::PLANAR,
-            Friction::None,
-        ),
+        ("end drop 90 deg, paper (1-DOF)", 90.0, Model::PAPER),
+        ("end drop 90 deg, planar, to rest", 90.0, Model::PLANAR),
+        ("CG over corner 67.5 deg, paper", 67.5, Model::PAPER),
+        ("CG over corner 67.5 deg, planar", 67.5, Model::PLANAR),
+        ("side drop 0 deg, paper", 0.0, Model::PAPER),
+        ("side drop 0 deg, planar", 0.0, Model::PLANAR),
+        ("slapdown 15 deg, paper model", 15.0, Model::PAPER),
+        ("slapdown 15 deg, planar, no friction", 15.0, Model::PLANAR),
         (
             "slapdown 15 deg, planar, stick",
             15.0,
-            Model::PLANAR,
-            Friction::Stick,
+            planar(Friction::Stick),
         ),
     ];
-    for (name, th, model, friction) in cases {
-        let oo = DropOptions {
-            model,
-            friction,
-            ..o
-        };
-        let reps = 50;
+    for (name, th, model) in cases {
+        let oo = DropOptions { model, ..o };
+        let reps = 20;
         let t = Instant::now();
         for _ in 0..reps {
             std::hint::black_box(
@@ -93,7 +77,8 @@ fn main() {
             }
         }
         println!(
-            "  sweep of 91 angles, {model:?} model, one thread: {:8.1} ms ({refused} angles refused by the model)",
+            "  sweep of 91 angles, {} model, one thread: {:8.1} ms ({refused} angles refused by the model)",
+            model.name(),
             t.elapsed().as_secs_f64() * 1e3
         );
     }

@@ -82,8 +82,11 @@ fn main() {
         top_end_x: 3.57,
         bottom_end_x: -3.57,
     };
-    let end = DropCase::new(std::f64::consts::FRAC_PI_2, 9.0);
-    time("single impact (end drop)", 0.2, || {
+    let end = DropCase {
+        model: Model::PAPER,
+        ..DropCase::new(std::f64::consts::FRAC_PI_2, 9.0)
+    };
+    time("single impact (end drop, 1-DOF)", 0.2, || {
         simulate(&pkg, &lim, &lim, black_box(&end)).map_or(0, |r| r.rhs_evaluations)
     });
     let slap = DropCase {
@@ -94,7 +97,9 @@ fn main() {
         simulate(&pkg, &lim, &lim, black_box(&slap)).map_or(0, |r| r.rhs_evaluations)
     });
     let stick = DropCase {
-        friction: Friction::Stick,
+        model: Model::Planar {
+            friction: Friction::Stick,
+        },
         ..slap
     };
     time("slapdown 15 deg, planar, stick", 1.0, || {
