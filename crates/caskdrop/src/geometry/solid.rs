@@ -119,6 +119,24 @@ impl SolidOfRevolution {
         Self::new(vec![(s0, radius), (s1, radius)])
     }
 
+    /// The same solid with every profile segment cut into `pieces` equal parts (0 is taken as 1):
+    /// more vertices, the same shape, since each new vertex lies on the segment it cuts (as a CAD
+    /// export that writes a fine polyline gives). For cost and consistency checks.
+    pub fn subdivided(&self, pieces: usize) -> SolidOfRevolution {
+        let n = pieces.max(1);
+        let mut profile = Vec::with_capacity((self.profile.len() - 1) * n + 1);
+        profile.push(self.profile[0]);
+        for w in self.profile.windows(2) {
+            let ((sa, ra), (sb, rb)) = (w[0], w[1]);
+            for k in 1..n {
+                let f = k as f64 / n as f64;
+                profile.push((sa + (sb - sa) * f, ra + (rb - ra) * f));
+            }
+            profile.push((sb, rb));
+        }
+        SolidOfRevolution { profile }
+    }
+
     /// First and last s.
     pub fn s_range(&self) -> (f64, f64) {
         (self.profile[0].0, self.profile[self.profile.len() - 1].0)
