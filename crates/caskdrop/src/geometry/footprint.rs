@@ -376,9 +376,9 @@ pub fn interpenetration(
 
     let env_prep = envelope.prepare(o);
     let core_prep = core.prepare(o);
-    let mut breaks: Vec<f64> = envelope.profile.iter().map(|p| p.0 * o.cos).collect();
+    let mut breaks: Vec<f64> = envelope.corners_s().iter().map(|s| s * o.cos).collect();
     for part in &core.parts {
-        breaks.extend(part.profile.iter().map(|p| p.0 * o.cos));
+        breaks.extend(part.corners_s().iter().map(|s| s * o.cos));
     }
     for z in &zones.zones {
         for g in &z.regions {
@@ -505,8 +505,9 @@ fn with_surface(zone_id: u64, surface: u32) -> u64 {
 ///   bisection in v, so that steps in h are not smeared into ramps.
 ///
 /// Each u-line is sampled in v until h passes d_max (h is non-decreasing in |v| for a solid of
-/// revolution). Node lines are placed at the projections s_i cos(theta) of the profile
-/// vertices (`breaks`), where the footprint has straight edges in a side drop.
+/// revolution). Node lines are placed at the projections s_i cos(theta) of the profiles' corners
+/// (`breaks`; a vertex inside a straight run of segments is no corner), where the footprint has
+/// straight edges in a side drop.
 #[allow(clippy::too_many_arguments)]
 fn height_field_areas(
     bounds_solid: &SolidOfRevolution,

@@ -155,10 +155,13 @@ impl SolidOfRevolution {
             return None;
         }
         let mut best: Option<f64> = None;
-        for w in self.profile.windows(2) {
+        // the segments with sa <= s <= sb are consecutive (s does not decrease along the
+        // profile): from the first that ends at or after s, while they start at or before s
+        let first = self.profile[1..].partition_point(|p| p.0 < s);
+        for w in self.profile[first..].windows(2) {
             let ((sa, ra), (sb, rb)) = (w[0], w[1]);
-            if s < sa || s > sb {
-                continue;
+            if sa > s {
+                break;
             }
             let r = if sb > sa {
                 ra + (rb - ra) * (s - sa) / (sb - sa)
@@ -230,15 +233,19 @@ impl SolidOfRevolution {
         self.column_exit_surface(o, u, v).map(|(t, _)| t)
     }
 
-    /// [`SolidOfRevolution::column_exit`] with the index of the surface it exits through
-    /// (0: first end face, 1: last end face, 2 + i: profile segment i).
+    /// [`SolidOfRevolution::column_exit`] with the id of the surface it exits through
+    /// (0: first end face, 1: last end face, 2 + i: the surface that begins with profile segment
+    /// i; see [`SolidOfRevolution::surface_ids`]). This is the reference: it tries every segment
+    /// and face; [`PreparedSolid::exit`] gives the same answer in logarithmic time.
     pub fn column_exit_surface(&self, o: Orientation, u: f64, v: f64) -> Option<(f64, u32)> {
         let mut best = f64::NEG_INFINITY;
         let mut id = 0u32;
         let n = self.profile.len();
         let z0 = u * o.sin;
         let alpha = -o.cos;
-        let eps = 1e-12 * (1.0 + self.max_radius() + self.s_range().1.abs());
+        let eps = self.query_eps();
+        let tol_r = RADIUS_TOL * self.length_scale();
+        let ids = self.surface_ids();
         let face = |sf: f64, r_lo: f64, r_hi: f64| -> Option<f64> {
             if o.sin.abs() < 1e-15 {
                 return None;
@@ -262,7 +269,7 @@ impl SolidOfRevolution {
         }
         for (k, w) in self.profile.windows(2).enumerate() {
             let ((sa, ra), (sb, rb)) = (w[0], w[1]);
-            let sid = 2 + k as u32;
+            let sid = ids[k];
             if sb <= sa {
                 if let Some(t) = face(sa, ra.min(rb), ra.max(rb)) {
                     if t > best {
@@ -280,7 +287,14 @@ impl SolidOfRevolution {
             let qc = z0 * z0 + v * v - beta * beta;
             for t in quadratic_roots(qa, qb, qc).into_iter().flatten() {
                 let s = u * o.cos + t * o.sin;
-                if s >= sa - eps && s <= sb + eps && beta + gamma * t >= -eps && t > best {
+                let r_cone = beta + gamma * t;
+                let z = z0 + alpha * t;
+                if s >= sa - eps
+                    && s <= sb + eps
+                    && r_cone >= -eps
+                    && on_cone(z * z + v * v, r_cone, tol_r)
+                    && t > best
+                {
                     best = t;
                     id = sid;
                 }
@@ -288,6 +302,81 @@ impl SolidOfRevolution {
         }
         best.is_finite().then_some((best, id))
     }
+
+    /// Tolerance (m) of the column queries on s and on the radius of a face.
+    fn query_eps(&self) -> f64 {
+        1e-12 * self.length_scale()
+    }
+
+    /// A length that sets the scale of the solid's round-off (m).
+    fn length_scale(&self) -> f64 {
+        1.0 + self.max_radius() + self.s_range().1.abs()
+    }
+
+    /// The surface id of each profile segment (segment i joins vertices i and i + 1): 2 plus the
+    /// index of the first segment of its surface. Consecutive segments on one straight line
+    /// (within 1e-9 of the solid's size, as a polyline that cuts one segment into many gives)
+    /// are one surface, cones with cones and flat faces with flat faces: the height field is
+    /// smooth across their joints, so the interpenetration integration treats them as one (no
+    /// edge refinement, no node line at the joint). Ids 0 and 1 are the first and last end faces.
+    pub fn surface_ids(&self) -> Vec<u32> {
+        let tol = 1e-9 * self.length_scale();
+        let mut ids = Vec::with_capacity(self.profile.len() - 1);
+        // the run being extended: its first segment, its start vertex, whether it is a face
+        let mut run: Option<(usize, (f64, f64), bool)> = None;
+        for (k, w) in self.profile.windows(2).enumerate() {
+            let (a, b) = (w[0], w[1]);
+            let face = b.0 <= a.0;
+            match run {
+                Some((first, start, f)) if f == face && on_line(start, a, b, tol) => {
+                    ids.push(2 + first as u32)
+                }
+                _ => {
+                    ids.push(2 + k as u32);
+                    run = (a != b).then_some((k, a, face));
+                }
+            }
+        }
+        ids
+    }
+
+    /// The s of the profile's corners: its first and last vertex and every vertex where one
+    /// surface ends and another begins ([`SolidOfRevolution::surface_ids`]); a vertex inside a
+    /// straight run of segments is not a corner.
+    pub fn corners_s(&self) -> Vec<f64> {
+        let ids = self.surface_ids();
+        let n = self.profile.len();
+        let mut out = vec![self.profile[0].0];
+        out.extend(
+            (1..n - 1)
+                .filter(|&k| ids[k - 1] != ids[k])
+                .map(|k| self.profile[k].0),
+        );
+        out.push(self.profile[n - 1].0);
+        out
+    }
+}
+
+/// Relative tolerance on the radius at which a cone-segment root is accepted: the column must
+/// meet the cone, r_column <= r_cone + RADIUS_TOL x size (a root of the quadratic accepted for a
+/// round-off discriminant is otherwise not checked against the surface).
+const RADIUS_TOL: f64 = 1e-9;
+
+/// Whether a column point at squared distance `r2` from the axis lies on (not outside) a cone of
+/// radius `r_cone` there, within `tol`.
+#[inline]
+fn on_cone(r2: f64, r_cone: f64, tol: f64) -> bool {
+    let big = r_cone.max(0.0) + tol;
+    r2 <= big * big
+}
+
+/// Whether `b` continues the straight line from `start` through `a`, beyond `a`: its distance
+/// from that line is at most `tol` and it lies further along than `a`.
+fn on_line(start: (f64, f64), a: (f64, f64), b: (f64, f64), tol: f64) -> bool {
+    let (dx, dy) = (a.0 - start.0, a.1 - start.1);
+    let (ex, ey) = (b.0 - start.0, b.1 - start.1);
+    let len2 = dx * dx + dy * dy;
+    len2 > 0.0 && (dx * ey - dy * ex).abs() <= tol * len2.sqrt() && dx * ex + dy * ey > len2
 }
 
 /// Real roots of a t^2 + b t + c = 0 (numerically stable form), also for a = 0.
@@ -336,13 +425,13 @@ impl RigidCore {
     pub fn column_exit(&self, o: Orientation, u: f64, v: f64) -> Option<f64> {
         self.column_exit_surface(o, u, v).map(|(t, _)| t)
     }
-    /// Column exit of the union with a surface id (part index * 1024 + surface of the part).
+    /// Column exit of the union with a surface id (part index * 2^20 + surface id of the part).
     pub fn column_exit_surface(&self, o: Orientation, u: f64, v: f64) -> Option<(f64, u32)> {
         let mut best: Option<(f64, u32)> = None;
         for (i, p) in self.parts.iter().enumerate() {
             if let Some((t, id)) = p.column_exit_surface(o, u, v) {
                 if best.is_none_or(|(b, _)| t > b) {
-                    best = Some((t, i as u32 * 1024 + id));
+                    best = Some((t, ((i as u32) << 20) + id));
                 }
             }
         }
@@ -430,71 +519,192 @@ mod tests {
     }
 }
 
-/// A solid prepared for many column queries at one orientation: the segment and face constants
-/// that do not depend on the column are computed once ([`SolidOfRevolution::column_exit_surface`]
-/// gives the same answers, slower).
+/// A solid prepared for many column queries at one orientation: the constants of each face and
+/// segment that do not depend on the column are computed once, and the pieces are sorted along
+/// the axis under a tree of bounding boxes (extent in s, largest radius) so that a query visits
+/// O(log n) of the n pieces: a box is skipped when no point of it can be on the column (the
+/// column's s and radius at depth t bound t) or deeper than the exit found so far. It gives the
+/// same answers as [`SolidOfRevolution::column_exit_surface`], which tries every piece.
 #[derive(Debug, Clone)]
 pub struct PreparedSolid {
     o: Orientation,
+    /// 1 / sin for the faces (0 when they are edge-on)
     inv_sin: f64,
+    /// 1 / sin and 1 / cos for the boxes (0 where they vanish)
+    inv_sin_all: f64,
+    inv_cos: f64,
     eps: f64,
-    faces: Vec<(f64, f64, f64, u32)>,
-    segs: Vec<PreparedSegment>,
+    tol_r: f64,
+    /// margin of the boxes' bounds over the pieces' own tolerances (round-off of the bounds)
+    margin: f64,
+    pieces: Vec<Piece>,
+    nodes: Vec<Node>,
+}
+
+/// One face or segment of a prepared solid, with its place in the reference query's order
+/// (`rank`: among exits at exactly the same depth, the reference keeps the first it tried).
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    shape: Shape,
+    id: u32,
+    rank: u32,
+    s_lo: f64,
+    s_hi: f64,
+    /// largest radius at which the column can meet it (m), tolerances included
+    r_hi: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
-struct PreparedSegment {
-    sa: f64,
-    sb: f64,
-    ra: f64,
-    m: f64,
-    gamma: f64,
-    qa: f64,
-    id: u32,
+enum Shape {
+    /// flat face s = sf, lo <= r <= hi
+    Face { sf: f64, lo: f64, hi: f64 },
+    /// cone or cylinder segment R = ra + m (s - sa), sa < s < sb
+    Cone {
+        sa: f64,
+        sb: f64,
+        ra: f64,
+        m: f64,
+        gamma: f64,
+        qa: f64,
+    },
 }
+
+/// A box of the tree: the pieces `a..b` (a leaf) or the two child boxes `a` and `b`.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    s_lo: f64,
+    s_hi: f64,
+    r_hi: f64,
+    leaf: bool,
+    a: u32,
+    b: u32,
+}
+
+/// Pieces per leaf box.
+const LEAF: usize = 4;
 
 impl SolidOfRevolution {
     /// Prepare the solid for column queries at orientation `o`.
     pub fn prepare(&self, o: Orientation) -> PreparedSolid {
         let n = self.profile.len();
-        let eps = 1e-12 * (1.0 + self.max_radius() + self.s_range().1.abs());
-        let mut faces = vec![
-            (self.profile[0].0, 0.0, self.profile[0].1, 0u32),
-            (self.profile[n - 1].0, 0.0, self.profile[n - 1].1, 1u32),
-        ];
-        let mut segs = Vec::new();
+        let eps = self.query_eps();
+        let scale = self.length_scale();
+        let tol_r = RADIUS_TOL * scale;
+        let ids = self.surface_ids();
+        let edge_on = o.sin.abs() < 1e-15; // faces edge-on: never the exit
+        let mut faces = Vec::new();
+        let mut cones = Vec::new();
+        let face = |sf: f64, lo: f64, hi: f64, id: u32| Piece {
+            shape: Shape::Face { sf, lo, hi },
+            id,
+            rank: 0,
+            s_lo: sf,
+            s_hi: sf,
+            r_hi: hi + eps,
+        };
+        if !edge_on {
+            faces.push(face(self.profile[0].0, 0.0, self.profile[0].1, 0));
+            faces.push(face(self.profile[n - 1].0, 0.0, self.profile[n - 1].1, 1));
+        }
         for (k, w) in self.profile.windows(2).enumerate() {
             let ((sa, ra), (sb, rb)) = (w[0], w[1]);
-            let id = 2 + k as u32;
             if sb <= sa {
-                faces.push((sa, ra.min(rb), ra.max(rb), id));
+                if !edge_on {
+                    faces.push(face(sa, ra.min(rb), ra.max(rb), ids[k]));
+                }
                 continue;
             }
             let m = (rb - ra) / (sb - sa);
             let gamma = m * o.sin;
-            segs.push(PreparedSegment {
-                sa,
-                sb,
-                ra,
-                m,
-                gamma,
-                qa: o.cos * o.cos - gamma * gamma,
-                id,
+            cones.push(Piece {
+                shape: Shape::Cone {
+                    sa,
+                    sb,
+                    ra,
+                    m,
+                    gamma,
+                    qa: o.cos * o.cos - gamma * gamma,
+                },
+                id: ids[k],
+                rank: 0,
+                s_lo: sa,
+                s_hi: sb,
+                // R on [sa - eps, sb + eps], and the acceptance tolerance on the radius
+                r_hi: ra.max(rb) + m.abs() * eps + tol_r,
             });
         }
-        if o.sin.abs() < 1e-15 {
-            faces.clear();
+        // the reference tries the faces first, then the segments, each in profile order
+        let mut pieces: Vec<Piece> = faces.into_iter().chain(cones).collect();
+        for (i, p) in pieces.iter_mut().enumerate() {
+            p.rank = i as u32;
+        }
+        pieces.sort_by(|x, y| x.s_lo.total_cmp(&y.s_lo).then(x.rank.cmp(&y.rank)));
+        let mut nodes = Vec::new();
+        if !pieces.is_empty() {
+            build_node(&pieces, 0, pieces.len(), &mut nodes);
         }
         PreparedSolid {
             o,
-            inv_sin: if o.sin.abs() < 1e-15 {
-                0.0
-            } else {
-                1.0 / o.sin
-            },
+            inv_sin: if edge_on { 0.0 } else { 1.0 / o.sin },
+            inv_sin_all: if o.sin != 0.0 { 1.0 / o.sin } else { 0.0 },
+            inv_cos: if o.cos > 0.0 { 1.0 / o.cos } else { 0.0 },
             eps,
-            faces,
-            segs,
+            tol_r,
+            margin: 1e-12 * scale,
+            pieces,
+            nodes,
+        }
+    }
+}
+
+/// Build the box over `pieces[a..b]` (and its children) and return its index in `nodes`.
+fn build_node(pieces: &[Piece], a: usize, b: usize, nodes: &mut Vec<Node>) -> u32 {
+    let here = nodes.len();
+    let span = &pieces[a..b];
+    nodes.push(Node {
+        s_lo: span.iter().map(|p| p.s_lo).fold(f64::INFINITY, f64::min),
+        s_hi: span
+            .iter()
+            .map(|p| p.s_hi)
+            .fold(f64::NEG_INFINITY, f64::max),
+        r_hi: span
+            .iter()
+            .map(|p| p.r_hi)
+            .fold(f64::NEG_INFINITY, f64::max),
+        leaf: true,
+        a: a as u32,
+        b: b as u32,
+    });
+    if b - a > LEAF {
+        let mid = a + (b - a) / 2;
+        let left = build_node(pieces, a, mid, nodes);
+        let right = build_node(pieces, mid, b, nodes);
+        nodes[here].leaf = false;
+        nodes[here].a = left;
+        nodes[here].b = right;
+    }
+    here as u32
+}
+
+/// The column (u, v) at one orientation, with the exit found so far.
+struct Probe {
+    ucos: f64,
+    z0: f64,
+    v2: f64,
+    best: f64,
+    rank: u32,
+    id: u32,
+}
+
+impl Probe {
+    /// Keep the exit at depth t of a piece if it is deeper than the best so far (or as deep and
+    /// tried earlier by the reference).
+    #[inline]
+    fn offer(&mut self, t: f64, p: &Piece) {
+        if t > self.best || (t == self.best && p.rank < self.rank) {
+            self.best = t;
+            self.rank = p.rank;
+            self.id = p.id;
         }
     }
 }
@@ -504,39 +714,129 @@ impl PreparedSolid {
     #[inline]
     pub fn exit(&self, u: f64, v: f64) -> Option<(f64, u32)> {
         let o = self.o;
-        let (ucos, z0) = (u * o.cos, u * o.sin);
-        let eps = self.eps;
-        let v2 = v * v;
-        let mut best = f64::NEG_INFINITY;
-        let mut id = 0u32;
-        for &(sf, lo, hi, fid) in &self.faces {
-            let t = (sf - ucos) * self.inv_sin;
-            if t <= best {
+        let mut q = Probe {
+            ucos: u * o.cos,
+            z0: u * o.sin,
+            v2: v * v,
+            best: f64::NEG_INFINITY,
+            rank: u32::MAX,
+            id: 0,
+        };
+        if self.nodes.is_empty() {
+            return None;
+        }
+        // depth-first, the deeper child first: with sin > 0 the depth grows with s. The stack
+        // holds at most the tree's depth + 1 boxes: fewer than 2^32 pieces, depth below 32.
+        let deeper_right = o.sin >= 0.0;
+        let mut stack = [0u32; 40];
+        let mut top = 1usize;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            if !self.may_improve(node, &q) {
                 continue;
             }
-            let z = z0 - o.cos * t;
-            let r = (z * z + v2).sqrt();
-            if r >= lo - eps && r <= hi + eps {
-                best = t;
-                id = fid;
+            if node.leaf {
+                for p in &self.pieces[node.a as usize..node.b as usize] {
+                    self.try_piece(p, &mut q);
+                }
+            } else {
+                let (first, second) = if deeper_right {
+                    (node.b, node.a)
+                } else {
+                    (node.a, node.b)
+                };
+                stack[top] = second;
+                stack[top + 1] = first;
+                top += 2;
             }
         }
-        for g in &self.segs {
-            let beta = g.ra + g.m * (ucos - g.sa);
-            let qb = 2.0 * (-z0 * o.cos - beta * g.gamma);
-            let qc = z0 * z0 + v2 - beta * beta;
-            for t in quadratic_roots(g.qa, qb, qc).into_iter().flatten() {
-                if t <= best {
-                    continue;
+        q.best.is_finite().then_some((q.best, q.id))
+    }
+
+    /// Whether some piece in the box can be met by the column at a depth t >= the best so far:
+    /// the column's point at depth t has s = u cos + t sin within the box's s range and radius
+    /// sqrt((u sin - t cos)^2 + v^2) at most the box's largest radius; each bounds t to an
+    /// interval.
+    #[inline]
+    fn may_improve(&self, node: &Node, q: &Probe) -> bool {
+        let o = self.o;
+        let r_hi = node.r_hi + self.margin;
+        let w2 = r_hi * r_hi - q.v2;
+        if w2 < 0.0 {
+            return false;
+        }
+        let w = w2.sqrt();
+        // radius: |z0 - t cos| <= w
+        let (mut lo, mut hi) = if o.cos > 0.0 {
+            ((q.z0 - w) * self.inv_cos, (q.z0 + w) * self.inv_cos)
+        } else if q.z0.abs() <= w {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        } else {
+            return false;
+        };
+        // axial position: s_lo - eps <= u cos + t sin <= s_hi + eps
+        let pad = self.eps + self.margin;
+        let (a, b) = (node.s_lo - pad - q.ucos, node.s_hi + pad - q.ucos);
+        if o.sin > 0.0 {
+            lo = lo.max(a * self.inv_sin_all);
+            hi = hi.min(b * self.inv_sin_all);
+        } else if o.sin < 0.0 {
+            lo = lo.max(b * self.inv_sin_all);
+            hi = hi.min(a * self.inv_sin_all);
+        } else if a > 0.0 || b < 0.0 {
+            return false;
+        }
+        // the bounds' own round-off
+        let slack = self.margin * (1.0 + hi.abs().min(1e300));
+        lo <= hi + slack && hi + slack >= q.best
+    }
+
+    /// The reference's test of one piece, offering its exit to the probe.
+    #[inline]
+    fn try_piece(&self, p: &Piece, q: &mut Probe) {
+        let o = self.o;
+        let eps = self.eps;
+        match p.shape {
+            Shape::Face { sf, lo, hi } => {
+                let t = (sf - q.ucos) * self.inv_sin;
+                if t < q.best {
+                    return;
                 }
-                let s = ucos + t * o.sin;
-                if s >= g.sa - eps && s <= g.sb + eps && beta + g.gamma * t >= -eps {
-                    best = t;
-                    id = g.id;
+                let z = q.z0 - o.cos * t;
+                let r = (z * z + q.v2).sqrt();
+                if r >= lo - eps && r <= hi + eps {
+                    q.offer(t, p);
+                }
+            }
+            Shape::Cone {
+                sa,
+                sb,
+                ra,
+                m,
+                gamma,
+                qa,
+            } => {
+                let beta = ra + m * (q.ucos - sa);
+                let qb = 2.0 * (-q.z0 * o.cos - beta * gamma);
+                let qc = q.z0 * q.z0 + q.v2 - beta * beta;
+                for t in quadratic_roots(qa, qb, qc).into_iter().flatten() {
+                    if t < q.best {
+                        continue;
+                    }
+                    let s = q.ucos + t * o.sin;
+                    let r_cone = beta + gamma * t;
+                    let z = q.z0 - o.cos * t;
+                    if s >= sa - eps
+                        && s <= sb + eps
+                        && r_cone >= -eps
+                        && on_cone(z * z + q.v2, r_cone, self.tol_r)
+                    {
+                        q.offer(t, p);
+                    }
                 }
             }
         }
-        best.is_finite().then_some((best, id))
     }
 }
 
@@ -563,7 +863,7 @@ impl PreparedCore {
         for (i, p) in self.parts.iter().enumerate() {
             if let Some((t, id)) = p.exit(u, v) {
                 if best.is_none_or(|(b, _)| t > b) {
-                    best = Some((t, i as u32 * 1024 + id));
+                    best = Some((t, ((i as u32) << 20) + id));
                 }
             }
         }
@@ -601,5 +901,96 @@ mod prepared_tests {
                 }
             }
         }
+    }
+
+    /// Both queries over a grid of columns at several angles, including columns through the
+    /// vertices' projections (ties between neighbouring pieces).
+    fn assert_same_exits(env: &SolidOfRevolution) {
+        let (s0, s1) = env.s_range();
+        let rmax = env.max_radius();
+        for th in [
+            0.0f64, 3.0, 10.0, 22.5, 45.0, 67.5, 80.0, 89.0, 90.0, -20.0, -60.0, -89.0,
+        ] {
+            let o = Orientation::new(th.to_radians());
+            let p = env.prepare(o);
+            let (ulo, uhi) = (
+                s0 * o.cos - rmax * o.sin.abs() - 0.1,
+                s1 * o.cos + rmax * o.sin.abs() + 0.1,
+            );
+            let mut us: Vec<f64> = (0..=97)
+                .map(|i| ulo + (uhi - ulo) * i as f64 / 97.0)
+                .collect();
+            us.extend(env.profile.iter().map(|q| q.0 * o.cos));
+            for &u in &us {
+                for j in 0..=23 {
+                    let v = 1.05 * rmax * j as f64 / 23.0;
+                    let a = env.column_exit_surface(o, u, v);
+                    let b = p.exit(u, v);
+                    match (a, b) {
+                        (None, None) => {}
+                        (Some((ta, ia)), Some((tb, ib))) => {
+                            assert!(
+                                (ta - tb).abs() < 1e-12,
+                                "theta {th} u {u} v {v}: {ta} vs {tb}"
+                            );
+                            assert_eq!(ia, ib, "theta {th} u {u} v {v}");
+                        }
+                        _ => panic!("theta {th} u {u} v {v}: {a:?} vs {b:?}"),
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_tree_of_boxes_finds_the_reference_exit_on_fine_profiles() {
+        // a cylinder with chamfer and a face, cut into 60 pieces a segment
+        let env = SolidOfRevolution::new(vec![(0.5, 1.0), (1.5, 1.0), (1.8, 0.7), (1.8, 0.2)])
+            .unwrap()
+            .subdivided(60);
+        assert_same_exits(&env);
+        // a genuinely curved profile: a quarter circle of 200 chords (no two collinear), a step
+        // down and a cone to a point on the axis
+        let mut pts: Vec<(f64, f64)> = (0..=200)
+            .map(|k| {
+                let a = std::f64::consts::FRAC_PI_2 * k as f64 / 200.0;
+                (1.0 + 0.4 * a.sin(), 0.6 + 0.4 * a.cos())
+            })
+            .collect();
+        pts.insert(0, (0.0, 1.0));
+        pts.extend([(1.4, 0.3), (1.7, 0.0)]);
+        assert_same_exits(&SolidOfRevolution::new(pts).unwrap());
+    }
+
+    #[test]
+    fn collinear_pieces_are_one_surface() {
+        let env =
+            SolidOfRevolution::new(vec![(0.5, 1.0), (1.5, 1.0), (1.8, 0.7), (1.8, 0.2)]).unwrap();
+        let fine = env.subdivided(5);
+        assert_eq!(env.surface_ids(), vec![2, 3, 4]);
+        // segments 0..5 on the cylinder, 5..10 on the chamfer, then the face
+        let ids = fine.surface_ids();
+        assert_eq!(&ids[..5], &[2; 5]);
+        assert_eq!(&ids[5..10], &[7; 5]);
+        assert_eq!(&ids[10..], &[12; 5]);
+        assert_eq!(env.corners_s(), fine.corners_s());
+        // a kink of 1e-6 rad is a corner
+        let kinked =
+            SolidOfRevolution::new(vec![(0.0, 1.0), (1.0, 1.0), (2.0, 1.0 + 1e-6)]).unwrap();
+        assert_eq!(kinked.surface_ids(), vec![2, 3]);
+        assert_eq!(kinked.corners_s(), vec![0.0, 1.0, 2.0]);
+    }
+
+    #[test]
+    fn radius_by_search_is_the_largest_at_faces() {
+        let env = SolidOfRevolution::new(vec![(0.0, 1.0), (1.0, 1.0), (1.0, 0.5), (2.0, 0.5)])
+            .unwrap()
+            .subdivided(3);
+        assert_eq!(env.radius_at(1.0), Some(1.0));
+        assert_eq!(env.radius_at(0.5), Some(1.0));
+        assert!((env.radius_at(1.5).unwrap() - 0.5).abs() < 1e-15);
+        assert_eq!(env.radius_at(2.0), Some(0.5));
+        assert_eq!(env.radius_at(2.0 + 1e-12), None);
+        assert_eq!(env.radius_at(-1e-12), None);
     }
 }
