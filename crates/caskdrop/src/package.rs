@@ -3,7 +3,7 @@
 //! angle, available crush) and replica scaling.
 
 use crate::crush::LimiterGeometry;
-use crate::geometry::{Orientation, SolidOfRevolution};
+use crate::geometry::{Orientation, SolidOfRevolution, SupportHull};
 use crate::material::Material;
 use serde::Serialize;
 
@@ -174,11 +174,9 @@ impl Package {
         let env = &self.limiter(end).geometry.envelope;
         let c = self.cg_in(end);
         let pts: Vec<(f64, f64)> = env.profile.iter().map(|&(s, r)| (s - c, r)).collect();
-        let support = |o: Orientation| {
-            pts.iter()
-                .map(|&(s, r)| o.depth(s, r))
-                .fold(f64::MIN, f64::max)
-        };
+        // the lowest point on the profile's upper hull: O(log n) a query, O(n log n) in all
+        let hull = SupportHull::new(pts.iter().copied());
+        let support = |o: Orientation| hull.support(o);
         let tol = 1e-9 * (1.0 + env.max_radius());
         let mut angles: Vec<f64> = Vec::new();
         let mut face: Option<f64> = None;

@@ -4,7 +4,7 @@
 
 use super::{CrushCurve, CrushError, CrushSettings, CurveAreas};
 use crate::dynamics::LimiterModel;
-use crate::geometry::{Orientation, SolidOfRevolution};
+use crate::geometry::{Orientation, SolidOfRevolution, SupportHull};
 use crate::material::DynamicLaw;
 use crate::package::{End, Package};
 use rayon::prelude::*;
@@ -70,6 +70,10 @@ pub struct CrushTable {
     pub curves: Vec<CrushCurve>,
     envelope: SolidOfRevolution,
     core_support: Vec<(f64, f64)>,
+    /// upper hull of the envelope's profile: its lowest point in O(log n)
+    envelope_hull: SupportHull,
+    /// upper hull of the rigid core's profile points
+    core_hull: SupportHull,
     cg_s: f64,
     zone_dynamic: Vec<DynamicLaw>,
     unloading_stiffness: f64,
@@ -109,18 +113,21 @@ impl CrushTable {
                 .map(|z| p.materials[z.material].dynamic.clone())
                 .collect(),
         };
+        let core_support: Vec<(f64, f64)> = lim
+            .geometry
+            .core
+            .parts
+            .iter()
+            .flat_map(|q| q.profile.iter().copied())
+            .collect();
         Ok(CrushTable {
             end,
             thetas: areas.thetas.clone(),
             curves,
             envelope: lim.geometry.envelope.clone(),
-            core_support: lim
-                .geometry
-                .core
-                .parts
-                .iter()
-                .flat_map(|q| q.profile.iter().copied())
-                .collect(),
+            envelope_hull: SupportHull::new(lim.geometry.envelope.profile.iter().copied()),
+            core_hull: SupportHull::new(core_support.iter().copied()),
+            core_support,
             cg_s: p.cg_in(end),
             zone_dynamic,
             unloading_stiffness: lim.unloading_stiffness,
@@ -171,25 +178,29 @@ impl CrushTable {
     }
 }
 
+/// Whether a support found on a hull is the maximum over all the vertices (debug check): equal
+/// within the hull's tolerance on vertices near a chord.
+fn same_depth(hull: f64, all: f64) -> bool {
+    hull == all || (hull - all).abs() <= 1e-11 * (1.0 + all.abs())
+}
+
 impl LimiterModel for CrushTable {
-    /// support = max over the envelope of (s - s_cg) sin(theta) + r cos(theta)
+    /// support = max over the envelope of (s - s_cg) sin(theta) + r cos(theta), by bisection on
+    /// the envelope's upper hull (O(log n) in the profile points)
     fn support_depth(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
-        self.envelope.support(o) - self.cg_s * o.sin
+        let support = self.envelope_hull.support(o);
+        debug_assert!(same_depth(support, self.envelope.support(o)));
+        support - self.cg_s * o.sin
     }
 
-    /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex.
+    /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex (the
+    /// first along s where a face is square to the target), found on the hull.
     fn support_slope(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
-        // the first lowest vertex (as support_points), without allocating
-        let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
-        for &(s, r) in &self.envelope.profile {
-            let d = o.depth(s, r);
-            if d > best.0 {
-                best = (d, s, r);
-            }
-        }
-        (best.1 - self.cg_s) * o.cos - best.2 * o.sin
+        self.envelope_hull
+            .support_point(o)
+            .map_or(0.0, |(s, r)| (s - self.cg_s) * o.cos - r * o.sin)
     }
 
     fn contact_arm(&self, theta: f64, crush: f64) -> f64 {
@@ -210,14 +221,18 @@ impl LimiterModel for CrushTable {
         (e.min(crush), (crush - e).max(0.0))
     }
 
+    /// envelope support minus the rigid core's, both on their hulls (O(log n))
     fn available_crush(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
-        let core = self
-            .core_support
-            .iter()
-            .map(|&(s, r)| o.depth(s, r))
-            .fold(f64::NEG_INFINITY, f64::max);
-        let geometric = self.envelope.support(o) - core;
+        let core = self.core_hull.support(o);
+        debug_assert!(same_depth(
+            core,
+            self.core_support
+                .iter()
+                .map(|&(s, r)| o.depth(s, r))
+                .fold(f64::NEG_INFINITY, f64::max)
+        ));
+        let geometric = self.envelope_hull.support(o) - core;
         self.tabulated_limit.map_or(geometric, |t| geometric.min(t))
     }
 

@@ -3,8 +3,10 @@
 
 pub mod footprint;
 pub mod solid;
+pub mod support_hull;
 pub mod zones;
 
 pub use footprint::{interpenetration, InterfaceAreas, Interpenetration, Resolution};
 pub use solid::{Orientation, RigidCore, SolidOfRevolution};
+pub use support_hull::SupportHull;
 pub use zones::{HoneycombZone, Region, ZoneMap};
