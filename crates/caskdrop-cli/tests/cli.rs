@@ -152,6 +152,52 @@ fn a_bad_deck_names_file_and_line() {
 }
 
 #[test]
+fn check_an_end_pad_prints_its_thickness_as_available_crush() {
+    // the built-in example with 10 in pads bolted to the overpack's end faces (no overlap, the
+    // overpack's radius): the end face is the rigid surface behind each pad
+    let src = caskdrop::deck::HISTAR100_TOML;
+    let (a, b) = (
+        src.find("[limiters.top]").unwrap(),
+        src.find("[limiters.bottom]").unwrap(),
+    );
+    let pad = r#"[limiters.top]
+mass = "15000 lb"
+unloading_stiffness = "2e7 lbf/in"
+envelope = [["101.5625 in", "48 in"], ["111.5625 in", "48 in"]]
+
+[[limiters.top.zones]]
+name = "P"
+material = "al5052"
+cells = "axial"
+crush_strength = "2000 psi"
+rest = true
+
+"#;
+    let deck = format!("{}{pad}{}", &src[..a], &src[b..]);
+    let dir = temp_dir("pad");
+    let path = dir.join("pad.toml");
+    std::fs::write(&path, deck).unwrap();
+    let o = caskdrop(&["check", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    // T = 10 in sin(theta) + (48 - 48) in cos(theta)
+    assert_eq!(row_value(&out, "end"), "10.000", "{out}");
+    assert_eq!(row_value(&out, "slapdown"), "2.588", "{out}");
+    assert_eq!(row_value(&out, "side"), "0.000", "{out}");
+    let o = caskdrop(&["drop", path.to_str().unwrap(), "--theta", "90"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // the impact row: available crush after the peaks and the three crushes
+    let out = stdout(&o);
+    let row: Vec<&str> = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("single"))
+        .unwrap_or_else(|| panic!("no impact row in:\n{out}"))
+        .split_whitespace()
+        .collect();
+    assert_eq!(row[8], "10.000", "{out}");
+}
+
+#[test]
 fn a_missing_deck_file_fails_clearly() {
     let o = caskdrop(&["check", "/nonexistent/dir/deck.toml"]);
     assert!(!o.status.success());

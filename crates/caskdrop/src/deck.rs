@@ -650,6 +650,22 @@ fn inertia_from_parts(
     Ok(total)
 }
 
+/// The rigid part of `part` within a limiter whose envelope starts at `s0`: the part cut to
+/// s >= s0; a part that ends at s0 (within a nanometre a metre, the same point written in other
+/// units) leaves its end face, a flat disk of its end radius (an end pad bolted to the overpack's
+/// end face bears on that face). None if the part ends before s0.
+fn rigid_within(part: &SolidOfRevolution, s0: f64) -> Option<SolidOfRevolution> {
+    if let Some(p) = part.clipped_below(s0) {
+        return Some(p);
+    }
+    let s1 = part.s_range().1;
+    if s1 < s0 - 1e-9 * (1.0 + s0.abs()) {
+        return None;
+    }
+    part.radius_at(s1)
+        .and_then(|r| SolidOfRevolution::disk(s0, r).ok())
+}
+
 fn solid(
     ctx: &Ctx,
     pts: &Spanned<Vec<[S; 2]>>,
@@ -1034,7 +1050,7 @@ fn limiter(
     // each rigid part with the deck field and offset that describe it
     let mut parts = Vec::new();
     let mut sources: Vec<(String, usize)> = Vec::new();
-    if let Some(p) = op_local.clipped_below(s0) {
+    if let Some(p) = rigid_within(&op_local, s0) {
         parts.push(p);
         sources.push(("overpack.profile".to_string(), overpack_at));
     }
@@ -1042,10 +1058,21 @@ fn limiter(
     for (i, b) in backbone.iter().enumerate() {
         let name = f(&format!("backbone[{i}]"));
         let sb = solid(ctx, b, &name, 1.0)?;
-        if let Some(p) = sb.clipped_below(s0) {
+        if let Some(p) = rigid_within(&sb, s0) {
             parts.push(p);
             sources.push((name, b.span().start));
         }
+    }
+    if parts.is_empty() {
+        let op_end = op_local.s_range().1;
+        return Err(ctx.err(
+            env_raw.span().start,
+            &f("envelope"),
+            None,
+            format!(
+                "nothing rigid behind the honeycomb: the envelope starts at s = {s0:.4} m, beyond the overpack's end at s = {op_end:.4} m (this limiter's frame), and no backbone part lies within it; expected an envelope that starts at or before the overpack's end (an end pad starts exactly there) or a backbone part inside it"
+            ),
+        ));
     }
     let core = RigidCore { parts };
     // the backbone and overpack must stay inside the envelope: R_part(s) <= R_env(s). Both are

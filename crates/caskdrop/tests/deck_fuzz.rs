@@ -277,8 +277,14 @@ fn check_valid(p: &Package) -> Result<(), TestCaseError> {
         limiter_mass += l.mass;
         let g = &l.geometry;
         prop_assert!(SolidOfRevolution::new(g.envelope.profile.clone()).is_ok());
+        // something rigid behind the honeycomb: solids, or the end face of a part that ends
+        // where the envelope starts (a disk)
+        prop_assert!(!g.core.parts.is_empty());
         for part in &g.core.parts {
-            prop_assert!(SolidOfRevolution::new(part.profile.clone()).is_ok());
+            let (a, b) = part.s_range();
+            let disk =
+                a == b && SolidOfRevolution::disk(a, part.max_radius()).is_ok_and(|d| d == *part);
+            prop_assert!(SolidOfRevolution::new(part.profile.clone()).is_ok() || disk);
         }
         prop_assert!(!g.zones.zones.is_empty());
         prop_assert!(g.zones.zones.iter().filter(|z| z.rest).count() <= 1);

@@ -41,7 +41,8 @@ impl Orientation {
 /// A solid of revolution about the s axis: r <= R(s) for s0 <= s <= s1, with R piecewise linear
 /// through the profile vertices (s_i, r_i). Consecutive vertices at the same s make a flat
 /// (annular) face; the first and last vertices are joined to the axis by flat end faces.
-/// Cylinders, cones, chamfers and flat faces are all such segments.
+/// Cylinders, cones, chamfers and flat faces are all such segments. A solid has a length
+/// (s0 < s1), except the flat disk of [`SolidOfRevolution::disk`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolidOfRevolution {
     /// profile vertices (s, r), s non-decreasing, r >= 0
@@ -117,6 +118,32 @@ impl SolidOfRevolution {
     /// A solid cylinder r <= radius, s0 <= s <= s1.
     pub fn cylinder(s0: f64, s1: f64, radius: f64) -> Result<Self, ProfileError> {
         Self::new(vec![(s0, radius), (s1, radius)])
+    }
+
+    /// The flat disk s = `s`, r <= `radius`: a solid of zero length, profile [(s, 0), (s, R)]
+    /// (one face). It is the rigid surface a limiter meets where a rigid part ends exactly at the
+    /// limiter's first s (an end pad bolted to the overpack's end face): the support, the column
+    /// queries (through its face) and `contains` (on the face) treat it as that face. Deck
+    /// profiles must have a length ([`SolidOfRevolution::new`]); only this builds a disk.
+    pub fn disk(s: f64, radius: f64) -> Result<Self, ProfileError> {
+        if !s.is_finite() {
+            return Err(ProfileError::NotFinite(0));
+        }
+        if !radius.is_finite() {
+            return Err(ProfileError::NotFinite(1));
+        }
+        if radius < 0.0 {
+            return Err(ProfileError::NegativeRadius {
+                index: 1,
+                r: radius,
+            });
+        }
+        if radius == 0.0 {
+            return Err(ProfileError::ZeroRadius);
+        }
+        Ok(SolidOfRevolution {
+            profile: vec![(s, 0.0), (s, radius)],
+        })
     }
 
     /// The same solid with every profile segment cut into `pieces` equal parts (0 is taken as 1):
@@ -508,6 +535,30 @@ mod tests {
             SolidOfRevolution::new(vec![(0.0, -1.0), (1.0, 1.0)]),
             Err(ProfileError::NegativeRadius { .. })
         ));
+    }
+
+    #[test]
+    fn a_disk_is_its_face() {
+        let d = SolidOfRevolution::disk(2.0, 0.4).unwrap();
+        assert_eq!(d.s_range(), (2.0, 2.0));
+        assert_eq!(d.radius_at(2.0), Some(0.4));
+        assert!(d.contains(2.0, 0.3) && !d.contains(2.0 + 1e-9, 0.3));
+        // lowest point: the rim, s sin + r cos
+        let o = Orientation::new(30f64.to_radians());
+        assert_relative_eq!(d.support(o), 2.0 * 0.5 + 0.4 * o.cos, max_relative = 1e-15);
+        // a column through the face exits on it (t = (s_f - u cos) / sin); edge-on, never
+        for (u, v) in [(1.732, 0.1), (1.6, 0.0), (1.85, 0.2)] {
+            let (t, _) = d.column_exit_surface(o, u, v).unwrap();
+            let (s, y, z) = o.point(u, v, t);
+            assert_relative_eq!(s, 2.0, max_relative = 1e-14);
+            assert!((y * y + z * z).sqrt() <= 0.4);
+            let (tp, _) = d.prepare(o).exit(u, v).unwrap();
+            assert_relative_eq!(tp, t, max_relative = 1e-14);
+        }
+        assert!(d.column_exit_surface(o, 3.0, 0.0).is_none());
+        assert!(d.prepare(Orientation::new(0.0)).exit(2.0, 0.1).is_none());
+        assert!(SolidOfRevolution::disk(2.0, 0.0).is_err());
+        assert!(SolidOfRevolution::disk(f64::NAN, 1.0).is_err());
     }
 
     #[test]
