@@ -176,6 +176,7 @@ impl SolidOfRevolution {
 
     /// Outer radius R(s) (the largest radius at s where faces make it ambiguous); None outside
     /// [s0, s1].
+    #[inline]
     pub fn radius_at(&self, s: f64) -> Option<f64> {
         let (s0, s1) = self.s_range();
         if s < s0 || s > s1 {
@@ -183,12 +184,20 @@ impl SolidOfRevolution {
         }
         let mut best: Option<f64> = None;
         // the segments with sa <= s <= sb are consecutive (s does not decrease along the
-        // profile): from the first that ends at or after s, while they start at or before s
-        let first = self.profile[1..].partition_point(|p| p.0 < s);
+        // profile): from the first that ends at or after s (found by bisection on a long
+        // profile), while they start at or before s
+        let first = if self.profile.len() > 8 {
+            self.profile[1..].partition_point(|p| p.0 < s)
+        } else {
+            0
+        };
         for w in self.profile[first..].windows(2) {
             let ((sa, ra), (sb, rb)) = (w[0], w[1]);
             if sa > s {
                 break;
+            }
+            if sb < s {
+                continue;
             }
             let r = if sb > sa {
                 ra + (rb - ra) * (s - sa) / (sb - sa)
@@ -201,6 +210,7 @@ impl SolidOfRevolution {
     }
 
     /// Whether the meridian point (s, r >= 0) is inside or on the solid.
+    #[inline]
     pub fn contains(&self, s: f64, r: f64) -> bool {
         self.radius_at(s).is_some_and(|big| r <= big)
     }
@@ -773,8 +783,12 @@ impl PreparedSolid {
             rank: u32::MAX,
             id: 0,
         };
-        if self.nodes.is_empty() {
-            return None;
+        if self.nodes.len() <= 1 {
+            // a handful of pieces (one leaf): try them all, no box to check
+            for p in &self.pieces {
+                self.try_piece(p, &mut q);
+            }
+            return q.best.is_finite().then_some((q.best, q.id));
         }
         // depth-first, the deeper child first: with sin > 0 the depth grows with s. The stack
         // holds at most the tree's depth + 1 boxes: fewer than 2^32 pieces, depth below 32.
@@ -806,9 +820,10 @@ impl PreparedSolid {
     }
 
     /// Whether some piece in the box can be met by the column at a depth t >= the best so far:
-    /// the column's point at depth t has s = u cos + t sin within the box's s range and radius
-    /// sqrt((u sin - t cos)^2 + v^2) at most the box's largest radius; each bounds t to an
-    /// interval.
+    /// the column's point at depth t must have s = u cos + t sin within the box's s range (an
+    /// interval of t, cut at the best exit) and distance sqrt((u sin - t cos)^2 + v^2) from the
+    /// axis at most the box's largest radius somewhere in it (the distance is least at
+    /// t = u sin / cos, so the interval's point nearest to that decides).
     #[inline]
     fn may_improve(&self, node: &Node, q: &Probe) -> bool {
         let o = self.o;
@@ -817,34 +832,35 @@ impl PreparedSolid {
         if w2 < 0.0 {
             return false;
         }
-        let w = w2.sqrt();
-        // radius: |z0 - t cos| <= w
-        let (mut lo, mut hi) = if o.cos > 0.0 {
-            ((q.z0 - w) * self.inv_cos, (q.z0 + w) * self.inv_cos)
-        } else if q.z0.abs() <= w {
-            (f64::NEG_INFINITY, f64::INFINITY)
-        } else {
-            return false;
-        };
         // axial position: s_lo - eps <= u cos + t sin <= s_hi + eps
         let pad = self.eps + self.margin;
         let (a, b) = (node.s_lo - pad - q.ucos, node.s_hi + pad - q.ucos);
-        if o.sin > 0.0 {
-            lo = lo.max(a * self.inv_sin_all);
-            hi = hi.min(b * self.inv_sin_all);
+        let (lo, hi) = if o.sin > 0.0 {
+            (a * self.inv_sin_all, b * self.inv_sin_all)
         } else if o.sin < 0.0 {
-            lo = lo.max(b * self.inv_sin_all);
-            hi = hi.min(a * self.inv_sin_all);
+            (b * self.inv_sin_all, a * self.inv_sin_all)
         } else if a > 0.0 || b < 0.0 {
             return false;
-        }
-        // the bounds' own round-off
+        } else {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        };
+        // the bounds' own round-off, and no shallower than the best exit
         let slack = self.margin * (1.0 + hi.abs().min(1e300));
-        lo <= hi + slack && hi + slack >= q.best
+        let (lo, hi) = ((lo - slack).max(q.best), hi + slack);
+        if lo > hi {
+            return false;
+        }
+        // radius: |u sin - t cos| <= sqrt(w2) at the interval's point nearest u sin / cos
+        let z = if o.cos > 0.0 {
+            q.z0 - o.cos * (q.z0 * self.inv_cos).clamp(lo, hi)
+        } else {
+            q.z0
+        };
+        z * z <= w2
     }
 
     /// The reference's test of one piece, offering its exit to the probe.
-    #[inline]
+    #[inline(always)]
     fn try_piece(&self, p: &Piece, q: &mut Probe) {
         let o = self.o;
         let eps = self.eps;
@@ -877,13 +893,11 @@ impl PreparedSolid {
                     }
                     let s = q.ucos + t * o.sin;
                     let r_cone = beta + gamma * t;
-                    let z = q.z0 - o.cos * t;
-                    if s >= sa - eps
-                        && s <= sb + eps
-                        && r_cone >= -eps
-                        && on_cone(z * z + q.v2, r_cone, self.tol_r)
-                    {
-                        q.offer(t, p);
+                    if s >= sa - eps && s <= sb + eps && r_cone >= -eps {
+                        let z = q.z0 - o.cos * t;
+                        if on_cone(z * z + q.v2, r_cone, self.tol_r) {
+                            q.offer(t, p);
+                        }
                     }
                 }
             }
