@@ -54,21 +54,32 @@ fn main() {
     println!(
         "caskdrop profile-points benchmark (built-in HI-STAR 100-like example, geometry inferred)"
     );
-    println!(
-        "  one drop as `caskdrop drop` runs it (area tables, curves, dynamics), {} threads",
-        rayon::current_num_threads()
-    );
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    let all = rayon::current_num_threads();
+    println!("  one drop as `caskdrop drop` runs it (area tables, curves, dynamics)");
     for theta in [15.0, 90.0] {
-        let t4 = time(2.0, || run_drop(&coarse, theta, &o).expect("drop"));
-        let t240 = time(2.0, || run_drop(&fine, theta, &o).expect("drop"));
-        println!(
-            "  drop at {theta:4.1} deg: {} points {:9.1} ms, {} points {:9.1} ms, ratio {:6.2}",
-            pts(&coarse),
-            t4 * 1e3,
-            pts(&fine),
-            t240 * 1e3,
-            t240 / t4
-        );
+        for threads in [1, all] {
+            let run = |p: &Package| {
+                let go = || time(2.0, || run_drop(p, theta, &o).expect("drop"));
+                if threads == 1 {
+                    one.install(go)
+                } else {
+                    go()
+                }
+            };
+            let (t4, t240) = (run(&coarse), run(&fine));
+            println!(
+                "  drop at {theta:4.1} deg, {threads} thread(s): {} points {:9.1} ms, {} points {:9.1} ms, ratio {:6.2}",
+                pts(&coarse),
+                t4 * 1e3,
+                pts(&fine),
+                t240 * 1e3,
+                t240 / t4
+            );
+        }
     }
     let (_, tc) = run_drop(&coarse, 15.0, &o).expect("drop");
     let (_, tf) = run_drop(&fine, 15.0, &o).expect("drop");
