@@ -12,15 +12,24 @@ use caskdrop::package::Package;
 use caskdrop::pipeline::{run_drop, DropOptions, PackageTables};
 use std::time::Instant;
 
-/// Mean wall time (s) of `f`, repeated until about `budget` seconds have passed (at least once).
-fn time<T>(budget: f64, mut f: impl FnMut() -> T) -> f64 {
-    let t = Instant::now();
-    let mut reps = 0usize;
-    while reps == 0 || t.elapsed().as_secs_f64() < budget {
-        std::hint::black_box(f());
-        reps += 1;
+/// Wall times (s) of `a` and `b`, each the fastest of runs taken in turn (a, b, a, b, ...) until
+/// about `budget` seconds have passed (at least twice each): the minimum is the cost of the work,
+/// least disturbed by whatever else the machine runs, and taking turns exposes both to the same
+/// disturbances.
+fn fastest<T, U>(budget: f64, mut a: impl FnMut() -> T, mut b: impl FnMut() -> U) -> (f64, f64) {
+    let start = Instant::now();
+    let (mut ta, mut tb) = (f64::INFINITY, f64::INFINITY);
+    let mut rounds = 0;
+    while rounds < 2 || start.elapsed().as_secs_f64() < budget {
+        let t = Instant::now();
+        std::hint::black_box(a());
+        ta = ta.min(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        std::hint::black_box(b());
+        tb = tb.min(t.elapsed().as_secs_f64());
+        rounds += 1;
     }
-    t.elapsed().as_secs_f64() / reps as f64
+    (ta, tb)
 }
 
 /// The built-in example with both envelopes' segments cut into `pieces` parts.
@@ -32,18 +41,18 @@ fn refined(pieces: usize) -> Package {
     p
 }
 
-/// Mean time (s) of one round of the three per-step geometry queries.
+/// Calls of each query in [`queries`].
+const QUERIES: usize = 200_000;
+
+/// The three per-step geometry queries at `QUERIES` angles over -20..20 deg.
 fn queries(t: &PackageTables) -> f64 {
     let lim = &t.top;
-    let n = 200_000;
-    let start = Instant::now();
     let mut acc = 0.0;
-    for i in 0..n {
-        let th = (-20.0 + 40.0 * i as f64 / n as f64).to_radians();
+    for i in 0..QUERIES {
+        let th = (-20.0 + 40.0 * i as f64 / QUERIES as f64).to_radians();
         acc += lim.support_depth(th) + lim.support_slope(th) + lim.available_crush(th);
     }
-    std::hint::black_box(acc);
-    start.elapsed().as_secs_f64() / n as f64
+    acc
 }
 
 fn main() {
@@ -63,14 +72,14 @@ fn main() {
     for theta in [15.0, 90.0] {
         for threads in [1, all] {
             let run = |p: &Package| {
-                let go = || time(2.0, || run_drop(p, theta, &o).expect("drop"));
+                let go = || run_drop(p, theta, &o).expect("drop");
                 if threads == 1 {
                     one.install(go)
                 } else {
                     go()
                 }
             };
-            let (t4, t240) = (run(&coarse), run(&fine));
+            let (t4, t240) = fastest(3.0, || run(&coarse), || run(&fine));
             println!(
                 "  drop at {theta:4.1} deg, {threads} thread(s): {} points {:9.1} ms, {} points {:9.1} ms, ratio {:6.2}",
                 pts(&coarse),
@@ -83,7 +92,8 @@ fn main() {
     }
     let (_, tc) = run_drop(&coarse, 15.0, &o).expect("drop");
     let (_, tf) = run_drop(&fine, 15.0, &o).expect("drop");
-    let (q4, q240) = (queries(&tc), queries(&tf));
+    let (q4, q240) = fastest(1.0, || queries(&tc), || queries(&tf));
+    let (q4, q240) = (q4 / QUERIES as f64, q240 / QUERIES as f64);
     println!(
         "  lowest point + slope + available crush, one call each: {} points {:7.1} ns, {} points {:7.1} ns, ratio {:6.2}",
         pts(&coarse),
