@@ -176,28 +176,28 @@ impl CrushTable {
     pub fn range(&self) -> (f64, f64) {
         (self.thetas[0], self.thetas[self.thetas.len() - 1])
     }
-}
 
-/// Whether a support found on a hull is the maximum over all the vertices (debug check): equal
-/// within the hull's tolerance on vertices near a chord.
-fn same_depth(hull: f64, all: f64) -> bool {
-    hull == all || (hull - all).abs() <= 1e-11 * (1.0 + all.abs())
+    /// Whether a support found on a hull is the maximum over all the vertices (debug check):
+    /// equal within the hull's tolerance on vertices near a chord.
+    fn same_depth(hull: f64, all: f64) -> bool {
+        hull == all || (hull - all).abs() <= 1e-11 * (1.0 + all.abs())
+    }
 }
 
 impl LimiterModel for CrushTable {
-    /// support = max over the envelope of (s - s_cg) sin(theta) + r cos(theta), by bisection on
-    /// the envelope's upper hull (O(log n) in the profile points)
+    /// support = max over the envelope of (s - s_cg) sin(theta) + r cos(theta)
     fn support_depth(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
+        // by bisection on the envelope's upper hull: O(log n) in the profile points
         let support = self.envelope_hull.support(o);
-        debug_assert!(same_depth(support, self.envelope.support(o)));
+        debug_assert!(Self::same_depth(support, self.envelope.support(o)));
         support - self.cg_s * o.sin
     }
 
-    /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex (the
-    /// first along s where a face is square to the target), found on the hull.
+    /// d(support)/d(theta) = (s* - s_cg) cos(theta) - r* sin(theta) at the lowest vertex.
     fn support_slope(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
+        // the lowest vertex on the hull (the first along s where a face is square to the target)
         self.envelope_hull
             .support_point(o)
             .map_or(0.0, |(s, r)| (s - self.cg_s) * o.cos - r * o.sin)
@@ -221,11 +221,11 @@ impl LimiterModel for CrushTable {
         (e.min(crush), (crush - e).max(0.0))
     }
 
-    /// envelope support minus the rigid core's, both on their hulls (O(log n))
     fn available_crush(&self, theta: f64) -> f64 {
         let o = Orientation::new(theta);
+        // envelope support minus the rigid core's, both on their hulls (O(log n))
         let core = self.core_hull.support(o);
-        debug_assert!(same_depth(
+        debug_assert!(Self::same_depth(
             core,
             self.core_support
                 .iter()
