@@ -1,0 +1,109 @@
+//! The model options as Python gives them (`model="planar", friction="none", paper_spin=False`),
+//! checked as the CLI checks `--model`, `--friction` and `--paper-spin`.
+
+use crate::errors::input;
+use caskdrop::dynamics::{Friction, Model};
+use caskdrop::pipeline::DropOptions;
+use pyo3::prelude::*;
+
+/// Largest Coulomb friction coefficient (as the CLI's `--friction mu=VALUE`).
+pub const MAX_MU: f64 = 5.0;
+
+/// Replica scales accepted (as the CLI's `--scale`).
+pub const SCALE_RANGE: (f64, f64) = (1e-3, 10.0);
+
+/// `friction`: None, "none", "stick", "mu=0.3" or a number (the Coulomb coefficient).
+pub fn friction(f: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Friction>> {
+    let Some(f) = f else { return Ok(None) };
+    if f.is_none() {
+        return Ok(None);
+    }
+    let bad = || {
+        input(format!(
+            "friction {f}: expected none, stick, mu=VALUE or a number, with a coefficient in \
+             [0, {MAX_MU}] (e.g. mu=0.3)"
+        ))
+    };
+    let mu = if let Ok(s) = f.extract::<String>() {
+        match s.trim() {
+            "none" => return Ok(Some(Friction::None)),
+            "stick" => return Ok(Some(Friction::Stick)),
+            t => t
+                .strip_prefix("mu=")
+                .and_then(|v| v.trim().parse::<f64>().ok())
+                .ok_or_else(bad)?,
+        }
+    } else if let Ok(x) = f.extract::<f64>() {
+        x
+    } else {
+        return Err(bad());
+    };
+    if mu.is_finite() && (0.0..=MAX_MU).contains(&mu) {
+        Ok(Some(Friction::Coulomb(mu)))
+    } else {
+        Err(bad())
+    }
+}
+
+/// The model with its options; an option of the other model is an error (as on the CLI), except
+/// `friction="none"`, which the paper model has anyway.
+pub fn model(
+    name: &str,
+    friction_arg: Option<&Bound<'_, PyAny>>,
+    paper_spin: bool,
+) -> PyResult<Model> {
+    let f = friction(friction_arg)?;
+    match name.trim() {
+        "planar" => {
+            if paper_spin {
+                return Err(input(
+                    "paper_spin applies to model='paper' only (the planar model turns the \
+                     package by itself)",
+                ));
+            }
+            Ok(Model::Planar {
+                friction: f.unwrap_or(Friction::None),
+            })
+        }
+        "paper" => {
+            if f.is_some_and(|f| f != Friction::None) {
+                return Err(input(
+                    "friction applies to model='planar' only (the paper model assumes a pivot \
+                     that does not slide)",
+                ));
+            }
+            Ok(Model::Paper {
+                carry_spin: paper_spin,
+            })
+        }
+        other => Err(input(format!(
+            "model '{other}': expected 'planar' (3-DOF rigid body, the default) or 'paper' (the \
+             three-step model of section 6)"
+        ))),
+    }
+}
+
+/// Drop options with the model given.
+pub fn drop_options(
+    name: &str,
+    friction_arg: Option<&Bound<'_, PyAny>>,
+    paper_spin: bool,
+) -> PyResult<DropOptions> {
+    Ok(DropOptions {
+        model: model(name, friction_arg, paper_spin)?,
+        ..DropOptions::default()
+    })
+}
+
+/// A replica scale in [`SCALE_RANGE`].
+pub fn scale(s: f64) -> PyResult<f64> {
+    let (lo, hi) = SCALE_RANGE;
+    if s.is_finite() && (lo..=hi).contains(&s) {
+        Ok(s)
+    } else {
+        Err(input(format!(
+            "scale {s}: expected a number in [{lo}, {hi}] (model / full size, e.g. 0.25 for \
+             quarter scale)"
+        )))
+    }
+}
