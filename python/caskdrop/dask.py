@@ -99,8 +99,11 @@ def monte_carlo(
     if client is None:
         client = get_client()
     d: Deck = load_deck(deck)
-    st = d.study(theta_step, model, friction, paper_spin)  # checks the options here, and merges
-    key: _StudyKey = (d._state(), st.args)
+    args = (float(theta_step), model, friction, bool(paper_spin))
+    key: _StudyKey = (d._state(), args)
+    # the client's own copy of the study checks the options before any task is sent, and
+    # merges; cached like the workers', so a second study of the same deck starts at once
+    st = _study(key)
     if chunk_size is None:
         threads = sum(client.nthreads().values()) or 1
         chunk_size = max(100, math.ceil(samples / (4 * threads)))
