@@ -22,6 +22,22 @@ import caskdrop
 import caskdrop.dask as cdask
 
 
+def cpu_now() -> float:
+    """CPU seconds of this process and all its children alive (the Dask workers and nannies;
+    a LocalCluster's scheduler runs in this process)."""
+    import psutil  # a dependency of distributed
+
+    me = psutil.Process()
+    t = 0.0
+    for p in [me] + me.children(recursive=True):
+        try:
+            c = p.cpu_times()
+            t += c.user + c.system
+        except psutil.Error:
+            pass
+    return t
+
+
 def best_of(k, f):
     ts = []
     for _ in range(k):
@@ -71,24 +87,29 @@ def main() -> None:
         print(f"Dask, an empty chunk: {one * 1e3:.1f} ms round trip one at a time, "
               f"{many * 1e3:.1f} ms per task with {m} in flight")
         runs = []
+        cpu_drop = cpu1 / m1
         for chunk in (2, 10, 100, max(1, n // (4 * a.workers))):
+            c0 = cpu_now()
             t0 = time.perf_counter()
             r = cdask.monte_carlo(deck, n, seed, client=client, chunk_size=chunk,
                                   theta_step=a.step)
             t = time.perf_counter() - t0
+            cpu = cpu_now() - c0
             k = len(cdask.chunks(n, chunk))
             same = all(
                 np.array_equal(np.asarray(r.samples[c]).astype("=f8").view(np.uint64),
                                np.asarray(single.samples[c]).astype("=f8").view(np.uint64))
                 for c in ("peak g", "crush [m]", "crush / available", "theta [deg]")
             )
-            runs.append((k, t))
+            runs.append((k, t, cpu))
             print(f"Dask, {a.workers} workers x 1 thread, chunks of {chunk} ({k} tasks): "
-                  f"{t:.2f} s, {n / t:.0f} drops/s; bit-identical: {same}")
-        ks, ts = np.array(runs, dtype=float).T
-        slope = np.polyfit(ks, ts, 1)[0]
-        print(f"Dask overhead per chunk (slope of the wall time over the number of tasks): "
-              f"{slope * 1e3:.1f} ms")
+                  f"{t:.2f} s, {n / t:.0f} drops/s, {cpu:.2f} CPU s (the drops alone "
+                  f"{n * cpu_drop:.2f}): {(cpu - n * cpu_drop) / k * 1e3:.1f} CPU ms per chunk; "
+                  f"bit-identical: {same}")
+        ks, ts, cs = np.array(runs, dtype=float).T
+        print(f"Dask overhead per chunk, slope over the number of tasks: "
+              f"{np.polyfit(ks, ts, 1)[0] * 1e3:.1f} ms wall, "
+              f"{np.polyfit(ks, cs, 1)[0] * 1e3:.1f} ms CPU")
     parts = [st._native.sample_range(seed, i, min(i + n // 10, n), True)
              for i in range(0, n, max(1, n // 10))]
     t0 = time.perf_counter()
