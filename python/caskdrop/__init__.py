@@ -91,6 +91,17 @@ def example_deck(scale: float = 1.0) -> "Deck":
     return load_deck(None, scale=scale)
 
 
+def _count(name: str, v: Any, lo: int = 0) -> int:
+    """A whole number >= lo (seeds and sample indices are unsigned 64-bit in the library)."""
+    try:
+        n = int(v)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} {v!r}: expected a whole number") from None
+    if n != v or n < lo or n >= 2**64:
+        raise InputError(f"{name} {v!r}: expected a whole number from {lo} to 2^64 - 1")
+    return n
+
+
 def _deck_from_state(text: str, name: str, base_dir: Optional[str], scale: float) -> "Deck":
     return Deck(_native.Deck.from_text(text, name, base_dir, scale))
 
@@ -279,25 +290,29 @@ class Study:
         return self._native.planned_drops()
 
     def envelope(self, progress: Progress = None) -> "DesignResult":
-        """Run the envelope on all cores (the GIL released); see :meth:`Deck.design`."""
+        """Run the envelope on all cores (the GIL released); see :meth:`Deck.design`. An
+        interrupt (Ctrl-C) takes effect when the run is over."""
         return DesignResult(self._native.envelope(progress))
 
     def monte_carlo(
         self, samples: int, seed: int = 1, progress: Progress = None
     ) -> "MonteCarloResult":
         """Run the whole Monte Carlo study on all cores (the GIL released)."""
-        return MonteCarloResult(self._native.monte_carlo(int(samples), int(seed), progress))
+        n, sd = _count("samples", samples, 1), _count("seed", seed)
+        return MonteCarloResult(self._native.monte_carlo(n, sd, progress))
 
     def sample_range(self, seed: int, start: int, stop: int, parallel: bool = True):
         """Samples ``start..stop`` of the Monte Carlo study under ``seed`` as a table (each a pure
         function of its index and the seed); on all cores when ``parallel``."""
-        return table(self._native.sample_range(int(seed), int(start), int(stop), bool(parallel)))
+        sd, a, b = _count("seed", seed), _count("start", start), _count("stop", stop)
+        return table(self._native.sample_range(sd, a, b, bool(parallel)))
 
     def merge(self, seed: int, samples) -> "MonteCarloResult":
         """The Monte Carlo result of samples 0..n (a table with the columns of
         :meth:`sample_range`, in index order, e.g. chunks concatenated): bit for bit what
         :meth:`monte_carlo` gives for the same seed and n."""
-        return MonteCarloResult(self._native.merge_monte_carlo(int(seed), to_native(samples)))
+        sd = _count("seed", seed)
+        return MonteCarloResult(self._native.merge_monte_carlo(sd, to_native(samples)))
 
 
 class _Result:

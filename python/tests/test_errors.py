@@ -67,6 +67,9 @@ def test_bad_arguments_are_input_errors():
         (lambda: d.scaled(0.0), "scale 0"),
         (lambda: caskdrop.accel("x.csv", "cfc7"), "not understood"),
         (lambda: caskdrop.validate(accel_at="top"), "expected 'cg'"),
+        (lambda: d.monte_carlo(0), "samples 0"),
+        (lambda: d.monte_carlo(5, seed=-1), "seed -1"),
+        (lambda: d.monte_carlo(2.5), "samples 2.5"),
     ]
     for f, msg in cases:
         with pytest.raises(caskdrop.InputError) as e:
