@@ -62,7 +62,7 @@ def _looks_like_text(s: str) -> bool:
 def load_deck(
     source: Union[None, str, os.PathLike, bytes, "Deck"] = None,
     *,
-    scale: float = 1.0,
+    scale: Optional[float] = None,
     name: Optional[str] = None,
     base_dir: Union[None, str, os.PathLike] = None,
 ) -> "Deck":
@@ -71,11 +71,13 @@ def load_deck(
     built-in HI-STAR 100-like example (geometry inferred).
 
     ``scale`` builds the replica at that scale (lengths s, masses s^3, inertia s^5), as the CLI's
-    ``--scale``. For a text, ``name`` names it in error messages (default ``<text>``) and
+    ``--scale`` (default 1; a :class:`Deck` given is returned as it is unless a scale is given). For a text, ``name`` names it in error messages (default ``<text>``) and
     ``base_dir`` resolves the relative paths in it (coupon CSVs; default: the current folder).
     Raises :class:`DeckError` with the file, line, column and field of the first error."""
     if isinstance(source, Deck):
-        return source if scale == source.scale else source.scaled(scale)
+        return source if scale is None or scale == source.scale else source.scaled(scale)
+    if scale is None:
+        scale = 1.0
     if source is None:
         return Deck(_native.Deck.builtin(scale))
     if isinstance(source, bytes):

@@ -25,6 +25,7 @@ def test_a_deck_from_a_path_its_text_or_the_builtin_example():
     assert caskdrop.load_deck(a) is a
     q = caskdrop.load_deck(DECK, scale=0.25)
     assert q.scale == 0.25
+    assert caskdrop.load_deck(q) is q and caskdrop.load_deck(q, scale=1.0).scale == 1.0
     assert q.check()["mass [kg]"] == pytest.approx(a.check()["mass [kg]"] * 0.25**3)
 
 
