@@ -88,6 +88,25 @@ fn governing_cases_agree_with_individual_drops() {
     assert!(e.points.iter().filter(|p| p.bottoming).all(|p| !p.pass));
 }
 
+/// No run of the default design envelope (planar model, every tolerance case, every angle) ends
+/// at a time or step limit: every one finishes (at rest, or by bottoming), so its verdict is a
+/// verdict.
+#[test]
+fn no_run_of_the_default_envelope_ends_at_a_limit() {
+    let p = caskdrop::deck::builtin_example().unwrap();
+    let spec = caskdrop::deck::builtin_design().unwrap();
+    let s = Study::new(&p, &spec, 1.0, DropOptions::default()).unwrap();
+    let env = s.envelope(&|_| {});
+    let unfinished: Vec<String> = env
+        .points
+        .iter()
+        .filter(|pt| !pt.finished)
+        .map(|pt| format!("{} deg case {}: {:?}", pt.theta_deg, pt.case, pt.error))
+        .collect();
+    assert!(unfinished.is_empty(), "{unfinished:?}");
+    assert_eq!(env.points.len(), s.cases.len() * (s.angles.len() + 1));
+}
+
 #[test]
 fn the_exact_cg_over_corner_drop_matches_run_drop() {
     let s = study();

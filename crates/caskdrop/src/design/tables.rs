@@ -82,7 +82,7 @@ pub fn points_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
 
 fn notes(t: &mut Table, s: &Study, e: &Envelope) {
     t.note(format!(
-        "acceptance: peak rigid-body deceleration <= {:.1} g at the CG (paper section 2, objective i); no overpack contact: crush < available crush (objective iii)",
+        "acceptance: peak deceleration, read as the contact force over the weight (z F / (M g), what an accelerometer reads), <= {:.1} g at the CG (paper section 2, objective i); no overpack contact: crush < available crush at the limiter's instantaneous angle (objective iii); a drop that did not finish passes nothing",
         e.limit_g
     ));
     if let Some(n) = inferred_note(&s.package) {
@@ -266,7 +266,7 @@ pub fn attachment_table(
             ]);
         }
     }
-    t.note("demand = limiter mass x rigid-body acceleration at its centroid, a_cg + alpha x r - omega^2 r, in the package frame (axial, transverse), peak over the time history (rotation included in slapdown)");
+    t.note("demand = limiter mass x specific force at its centroid (the accelerometer reading: a_cg + alpha x r - omega^2 r less gravity), in the package frame (axial, transverse), peak over the time history (rotation included in slapdown)");
     if let Some(n) = inferred_note(&s.package) {
         t.note(n);
     }
