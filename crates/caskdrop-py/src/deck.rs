@@ -115,6 +115,8 @@ pub fn history_cols(r: &Response) -> Cols {
     c.f64("alpha [rad/s^2]", h.iter().map(|r| r.alpha));
     c.f64("approach_top [m]", h.iter().map(|r| r.approach[0]));
     c.f64("approach_bottom [m]", h.iter().map(|r| r.approach[1]));
+    c.f64("crush_top [m]", h.iter().map(|r| r.crush[0]));
+    c.f64("crush_bottom [m]", h.iter().map(|r| r.crush[1]));
     c.f64("force_top [N]", h.iter().map(|r| r.force[0]));
     c.f64("force_bottom [N]", h.iter().map(|r| r.force[1]));
     c
