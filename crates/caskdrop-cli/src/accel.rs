@@ -12,7 +12,7 @@ use caskdrop::testdata::{
     analyze, read_csv, AccelReport, Accelerogram, AnalysisOptions, FilterSpec, ImportOptions,
     PulseMetrics,
 };
-use caskdrop::units::G0;
+use caskdrop::units::{UnitSystem, G0};
 
 /// Largest number of points drawn per series (min/max per bucket keeps the peaks).
 const PLOT_POINTS: usize = 4000;
@@ -84,7 +84,8 @@ pub struct AccelArgs {
 }
 
 /// Run `caskdrop accel`.
-pub fn run(args: &AccelArgs) -> Result<Outcome> {
+pub fn run(args: &AccelArgs, u: UnitSystem) -> Result<Outcome> {
+    let _ = u;
     let text = Plan::default()
         .input("record", Some(&args.record.file))
         .file("--json", args.json.as_ref())

@@ -11,9 +11,9 @@ use caskdrop::deck::{builtin_example, load_deck};
 use caskdrop::pipeline::{run_drop, DropOptions};
 use caskdrop::plot::{LinePlot, Series};
 use caskdrop::report::fd::inferred_note;
-use caskdrop::report::table::{f, Table};
+use caskdrop::report::table::{num, q, Table};
 use caskdrop::testdata::{compare_with_prediction, TestComparison};
-use caskdrop::units::{UnitSystem, G0};
+use caskdrop::units::{Shown, UnitSystem, G0};
 
 use crate::accel::{decimate, RecordArgs};
 
@@ -98,50 +98,52 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
 
 /// Metrics side by side with the errors of the prediction against the measurement.
 pub fn table(c: &TestComparison, u: UnitSystem) -> Table {
-    let lu = u.length_unit();
-    let vu = u.velocity_unit();
     let mut t = Table::new(
         "",
-        &["quantity (full size)", "measured", "predicted", "error"],
+        &[
+            "quantity (full size)",
+            "unit",
+            "measured",
+            "predicted",
+            "error [%]",
+        ],
     );
-    let err = |p: f64, m: f64| format!("{:+.1} %", (p / m - 1.0) * 100.0);
     let (m, p) = (&c.measured, &c.predicted);
-    t.row(vec![
-        "peak deceleration [g]".into(),
-        f(m.peak / G0, 2),
-        f(p.peak / G0, 2),
-        err(p.peak, m.peak),
-    ]);
-    t.row(vec![
-        "time of peak from pulse start [ms]".into(),
-        f((m.time_of_peak - m.start) * 1e3, 2),
-        f((p.time_of_peak - p.start) * 1e3, 2),
-        err(p.time_of_peak - p.start, m.time_of_peak - m.start),
-    ]);
-    t.row(vec![
-        "duration, edge lines [ms]".into(),
-        f(m.duration * 1e3, 2),
-        f(p.duration * 1e3, 2),
-        err(p.duration, m.duration),
-    ]);
-    t.row(vec![
-        "width at 10 % of peak [ms]".into(),
-        f(m.width_10 * 1e3, 2),
-        f(p.width_10 * 1e3, 2),
-        err(p.width_10, m.width_10),
-    ]);
-    t.row(vec![
-        format!("velocity change [{vu}]"),
-        f(u.velocity(m.delta_v), 3),
-        f(u.velocity(p.delta_v), 3),
-        err(p.delta_v, m.delta_v),
-    ]);
-    t.row(vec![
-        format!("crush by double integration [{lu}]"),
-        f(u.length(m.max_crush), 3),
-        f(u.length(p.max_crush), 3),
-        err(p.max_crush, m.max_crush),
-    ]);
+    let mut row = |name: &str, what: Shown, mv: f64, pv: f64| {
+        t.row(vec![
+            name.into(),
+            u.unit(what).into(),
+            q(u, what, mv),
+            q(u, what, pv),
+            num((pv / mv - 1.0) * 100.0, 1),
+        ]);
+    };
+    row("peak deceleration", Shown::Decel, m.peak / G0, p.peak / G0);
+    row(
+        "time of peak from pulse start",
+        Shown::TimeMs,
+        m.time_of_peak - m.start,
+        p.time_of_peak - p.start,
+    );
+    row(
+        "duration, edge lines",
+        Shown::TimeMs,
+        m.duration,
+        p.duration,
+    );
+    row(
+        "width at 10 % of peak",
+        Shown::TimeMs,
+        m.width_10,
+        p.width_10,
+    );
+    row("velocity change", Shown::Velocity, m.delta_v, p.delta_v);
+    row(
+        "crush by double integration",
+        Shown::Length,
+        m.max_crush,
+        p.max_crush,
+    );
     t.note(format!(
         "Sprague-Geers: magnitude {:+.3}, phase {:.3}, combined {:.3} (0 = identical), over {} points",
         c.curve.magnitude, c.curve.phase, c.curve.combined, c.curve.n_points
@@ -149,7 +151,7 @@ pub fn table(c: &TestComparison, u: UnitSystem) -> Table {
     t.note(format!(
         "channel {}{}; filter {} applied to both; scale s = {}: full size = acceleration x s, time / s, crush / s; aligned at the pulse starts",
         c.channel,
-        c.position_m.map_or(String::new(), |x| format!(" at x = {x:.3} m from the CG")),
+        c.position_m.map_or(String::new(), |x| format!(" at x = {} from the CG", u.show(Shown::Position, x))),
         c.filter,
         c.scale
     ));

@@ -7,12 +7,17 @@ use crate::{args, output, ModelFlags, Outcome};
 use anyhow::Result;
 use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, HISTAR100_NAME};
 use caskdrop::design::tables::{
-    attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
+    attachment_table, cases_table, governing_table, monte_carlo_tables, points_table,
+    problems_table, tolerance_table, verdict_table,
 };
-use caskdrop::design::{check_step, governing_attachment, DesignSpec, Envelope, McResult, Study};
+use caskdrop::design::{
+    check_step, design_verdict, governing_attachment, DesignSpec, DesignVerdict, Envelope,
+    McResult, Study,
+};
 use caskdrop::package::Package;
 use caskdrop::pipeline::DropOptions;
 use caskdrop::report::html::{report_html, ReportInput};
+use caskdrop::report::table::Metadata;
 use caskdrop::report::Table;
 use caskdrop::units::UnitSystem;
 use clap::Args;
@@ -155,27 +160,47 @@ fn compute(p: &Package, spec: &DesignSpec, a: &StudyArgs) -> Result<Computed> {
     })
 }
 
-/// Write a table as NAME.csv and NAME.json.
-fn write_table(dir: &OutDir, name: &str, t: &Table) -> Result<()> {
-    dir.write(&format!("{name}.csv"), t.to_csv().as_bytes())?;
+/// Write a table as NAME.csv and NAME.json, both with the run's metadata.
+fn write_table(dir: &OutDir, name: &str, t: &Table, meta: &Metadata) -> Result<()> {
+    dir.write(&format!("{name}.csv"), t.to_csv_with(Some(meta)).as_bytes())?;
     dir.write(
         &format!("{name}.json"),
-        serde_json::to_string_pretty(t)?.as_bytes(),
+        t.to_json_text(Some(meta)).as_bytes(),
     )
 }
 
+/// envelope.json: the metadata, the units (SI), the case list the points refer to by index, the
+/// sweep angles, the envelope and the verdict by criterion.
+fn envelope_json(
+    c: &Computed,
+    meta: &Metadata,
+    verdict: &DesignVerdict,
+    attachment: &[(usize, Vec<caskdrop::design::AttachmentDemand>)],
+) -> Result<String> {
+    Ok(serde_json::to_string(&serde_json::json!({
+        "metadata": meta,
+        "units": "SI: lengths m, times s, masses kg, forces N, temperatures K, angles deg (theta_deg); decelerations g (contact force over weight at the CG)",
+        "cases": c.study.cases,
+        "angles": c.study.angles,
+        "theta_step_deg": c.study.theta_step_deg,
+        "verdict": verdict,
+        "attachment": attachment,
+        "envelope": c.env,
+    }))?)
+}
+
 /// The verdict line, with the envelope's size.
-fn verdict_line(c: &Computed) -> String {
+fn verdict_line(c: &Computed, v: &DesignVerdict) -> String {
     format!(
         "VERDICT: {} ({} design points; {} drops run with the slapdown-critical search)",
-        if c.env.verdict.pass { "PASS" } else { "FAIL" },
+        if v.pass { "PASS" } else { "FAIL" },
         c.env.points.len(),
         c.drops_run
     )
 }
 
-fn outcome(env: &Envelope) -> Outcome {
-    if env.verdict.pass {
+fn outcome(v: &DesignVerdict) -> Outcome {
+    if v.pass {
         Outcome::Done
     } else {
         Outcome::Fail
@@ -189,41 +214,59 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
         .folder("--out", a.out.as_deref())
         .check()?;
     let (p, spec, _) = load(&a.deck)?;
+    let meta = crate::metadata(
+        a.deck.as_deref(),
+        &caskdrop::validation::report::model_text(&a.study.model.model()?),
+        u,
+    )?;
     let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
     let c = compute(&p, &spec, &a.study)?;
     let (study, env) = (&c.study, &c.env);
     let gov = governing_table(study, env, u);
     let tol = tolerance_table(study, env, u);
     let att = governing_attachment(study, env)?;
-    let att_t = attachment_table(study, &att, u);
+    let att_t = attachment_table(study, env, &att, u);
+    let verdict = design_verdict(study, env, &att);
+    let ver_t = verdict_table(study, &verdict);
     let mc_t = c.mc.as_ref().map(|r| monte_carlo_tables(study, r, u));
     if let Some(dir) = dir {
-        write_table(&dir, "points", &points_table(study, env, u))?;
-        write_table(&dir, "governing", &gov)?;
-        write_table(&dir, "tolerance", &tol)?;
-        write_table(&dir, "attachment", &att_t)?;
+        write_table(&dir, "verdict", &ver_t, &meta)?;
+        write_table(&dir, "cases", &cases_table(study, u), &meta)?;
+        write_table(&dir, "points", &points_table(study, env, u), &meta)?;
+        write_table(&dir, "problems", &problems_table(study, env, u), &meta)?;
+        write_table(&dir, "governing", &gov, &meta)?;
+        write_table(&dir, "tolerance", &tol, &meta)?;
+        write_table(&dir, "attachment", &att_t, &meta)?;
         if let (Some(ts), Some(r)) = (&mc_t, &c.mc) {
-            write_table(&dir, "monte_carlo", &ts[0])?;
-            write_table(&dir, "exceedance", &ts[1])?;
+            write_table(&dir, "monte_carlo", &ts[0], &meta)?;
+            write_table(&dir, "exceedance", &ts[1], &meta)?;
             dir.write(
                 "monte_carlo_samples.json",
-                serde_json::to_string(&r.samples)?.as_bytes(),
+                serde_json::to_string(&serde_json::json!({
+                    "metadata": meta,
+                    "units": "SI: crush m, theta deg; peak g (contact force over weight at the CG)",
+                    "samples": r.samples,
+                }))?
+                .as_bytes(),
             )?;
         }
-        dir.write("envelope.json", serde_json::to_string(env)?.as_bytes())?;
+        dir.write(
+            "envelope.json",
+            envelope_json(&c, &meta, &verdict, &att)?.as_bytes(),
+        )?;
         dir.commit()?;
     }
     let out = Printer::Stdout;
-    for t in [&gov, &tol, &att_t]
+    for t in [&ver_t, &gov, &tol, &att_t]
         .into_iter()
         .chain(mc_t.iter().flatten())
     {
         writeln!(out, "{}", t.to_text())?;
     }
-    writeln!(out, "{}", verdict_line(&c))?;
+    writeln!(out, "{}", verdict_line(&c, &verdict))?;
     if let Some(d) = &a.out {
         status(&format!(
-            "wrote {}: points, governing, tolerance, attachment{} (.csv, .json), envelope.json (SI)",
+            "wrote {}: verdict, cases, points, problems, governing, tolerance, attachment{} (.csv, .json), envelope.json (SI)",
             d.display(),
             if c.mc.is_some() {
                 ", monte_carlo, exceedance"
@@ -232,7 +275,7 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
             }
         ));
     }
-    Ok(outcome(env))
+    Ok(outcome(&verdict))
 }
 
 /// `caskdrop report`.
@@ -242,16 +285,23 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
         .folder("--out", Some(&a.out))
         .check()?;
     let (p, spec, source) = load(&a.deck)?;
+    let (deck_text, _) = crate::deck_source(a.deck.as_deref())?;
+    let meta = crate::metadata(
+        a.deck.as_deref(),
+        &caskdrop::validation::report::model_text(&a.study.model.model()?),
+        u,
+    )?;
     let dir = OutDir::prepare(&a.out)?;
     let c = compute(&p, &spec, &a.study)?;
     let (study, env) = (&c.study, &c.env);
     let att = governing_attachment(study, env)?;
+    let verdict = design_verdict(study, env, &att);
     // Table 1 of the paper against this deck (it needs the deck's geometry to fit the tests'
     // angles; otherwise the report says why it has no validation table)
     let opts = options(&a.study.model)?;
     let validation = caskdrop::validation::tests_file::TestsFile::builtin()
         .and_then(|tests| caskdrop::validation::report::validate_with(&p, &tests, &opts))
-        .map(|r| vec![r.table()]);
+        .map(|r| vec![r.table(u)]);
     if let Err(e) = &validation {
         status(&format!("note: no validation table in the report: {e}"));
     }
@@ -265,23 +315,29 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
         command,
         version: env!("CARGO_PKG_VERSION"),
         units: u,
+        verdict: &verdict,
+        metadata: &meta,
+        deck_text: &deck_text,
     };
     let report = report_html(&input)?;
     dir.write("report.html", report.html.as_bytes())?;
     for (name, t) in &report.tables {
-        write_table(&dir, name, t)?;
+        write_table(&dir, name, t, &meta)?;
     }
     for (name, svg) in &report.plots {
         dir.write(&format!("{name}.svg"), svg.as_bytes())?;
     }
-    dir.write("envelope.json", serde_json::to_string(env)?.as_bytes())?;
+    dir.write(
+        "envelope.json",
+        envelope_json(&c, &meta, &verdict, &att)?.as_bytes(),
+    )?;
     dir.commit()?;
-    writeln!(Printer::Stdout, "{}", verdict_line(&c))?;
+    writeln!(Printer::Stdout, "{}", verdict_line(&c, &verdict))?;
     status(&format!(
         "wrote {}: report.html, {} tables (.csv, .json), {} plots (.svg)",
         a.out.display(),
         report.tables.len(),
         report.plots.len()
     ));
-    Ok(outcome(env))
+    Ok(outcome(&verdict))
 }

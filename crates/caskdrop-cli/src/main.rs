@@ -12,8 +12,9 @@ use caskdrop::deck::{builtin_example, load_deck, HISTAR100_NAME};
 use caskdrop::dynamics::{Friction, Model};
 use caskdrop::package::{End, Package};
 use caskdrop::pipeline::{run_drop, DropOptions};
-use caskdrop::report::drop::drop_table;
+use caskdrop::report::drop::{accelerogram_csv, drop_table, history_csv, ACCELEROGRAM_RATE_HZ};
 use caskdrop::report::fd::{check_tables, fd_table};
+use caskdrop::report::table::Metadata;
 use caskdrop::units::UnitSystem;
 use clap::{Parser, Subcommand, ValueEnum};
 use output::{status, FileOut, OutDir, Plan, Printer};
@@ -238,6 +239,44 @@ fn main() {
     std::process::exit(code);
 }
 
+/// The deck's text and the name it is reported under (the file, or the built-in example).
+pub fn deck_source(deck: Option<&std::path::Path>) -> Result<(String, String)> {
+    Ok(match deck {
+        Some(path) => (
+            caskdrop::deck::read_deck_text(path)?,
+            path.display().to_string(),
+        ),
+        None => (
+            caskdrop::deck::HISTAR100_TOML.to_string(),
+            HISTAR100_NAME.to_string(),
+        ),
+    })
+}
+
+/// The command line as run, with the program named `caskdrop`.
+pub fn command_line() -> String {
+    std::env::args()
+        .enumerate()
+        .map(|(i, s)| {
+            if i == 0 {
+                "caskdrop".to_string()
+            } else if s.contains([' ', '"', '\'']) {
+                format!("'{s}'")
+            } else {
+                s
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The metadata every output file of this run carries: version, deck and its SHA-256, command,
+/// model, units, date.
+pub fn metadata(deck: Option<&std::path::Path>, model: &str, u: UnitSystem) -> Result<Metadata> {
+    let (text, name) = deck_source(deck)?;
+    Ok(Metadata::new(&name, &text, &command_line(), model, u).dated_now())
+}
+
 fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
     let (p, name) = match deck {
         Some(path) => (load_deck(path)?, path.display().to_string()),
@@ -249,15 +288,12 @@ fn load(deck: &Option<PathBuf>, scale: f64) -> Result<(Package, String)> {
 fn run(cli: Cli) -> Result<Outcome> {
     let u: UnitSystem = cli.units.into();
     match cli.command {
-        Command::Accel(a) => accel::run(&a),
+        Command::Accel(a) => accel::run(&a, u),
         Command::Compare(a) => compare::run(&a, u),
-        Command::Validate(a) => validate::run_validate(&a),
-        Command::Calibrate(a) => validate::run_calibrate(&a),
+        Command::Validate(a) => validate::run_validate(&a, u),
+        Command::Calibrate(a) => validate::run_calibrate(&a, u),
         Command::Design(a) => design::run_design(&a, u),
-        Command::Report(a) => {
-            let cmd: Vec<String> = std::env::args().collect();
-            design::run_report(&a, u, &cmd.join(" "))
-        }
+        Command::Report(a) => design::run_report(&a, u, &command_line()),
         Command::Check { deck, scale } => {
             let (p, name) = load(&deck, scale)?;
             for t in check_tables(&p, &name, u) {
@@ -290,7 +326,12 @@ fn run(cli: Cli) -> Result<Outcome> {
             };
             let c = CrushCurve::compute(&p.limiter(end).geometry, &p.materials, th, settings)?;
             if let Some(o) = &csv {
-                o.write(fd_table(&p, end, &c, u, 1).to_csv().as_bytes())?;
+                let meta = metadata(deck.as_deref(), "static (no dynamics)", u)?;
+                o.write(
+                    fd_table(&p, end, &c, u, 1)
+                        .to_csv_with(Some(&meta))
+                        .as_bytes(),
+                )?;
             }
             writeln!(text, "{}", fd_table(&p, end, &c, u, every).to_text())?;
             if let Some(FileOut::File(path)) = &csv {
@@ -320,20 +361,27 @@ fn run(cli: Cli) -> Result<Outcome> {
             let what = caskdrop::validation::report::model_text(&m);
             let t = drop_table(&p, theta, &r, u, &what);
             if let Some(dir) = dir {
-                let mut hist = Vec::new();
-                r.to_csv(&mut hist)?;
-                dir.write("history.csv", &hist)?;
-                dir.write("summary.csv", t.to_csv().as_bytes())?;
+                let meta = metadata(deck.as_deref(), &what, u)?;
+                dir.write("history.csv", history_csv(&r).as_bytes())?;
+                dir.write(
+                    "accelerogram.csv",
+                    accelerogram_csv(&p, &r, ACCELEROGRAM_RATE_HZ).as_bytes(),
+                )?;
+                dir.write("summary.csv", t.to_csv_with(Some(&meta)).as_bytes())?;
                 dir.write(
                     "summary.json",
                     serde_json::to_string_pretty(&serde_json::json!({
+                        "metadata": meta,
+                        "units": "SI: lengths m, times s, velocities m/s, forces N, energies J, angles rad; decelerations g (contact force over weight)",
                         "theta_deg": theta,
+                        "scale": p.scale,
                         "model": m,
                         "outcome": r.outcome,
                         "impacts": r.impacts,
                         "energy": r.energy,
                         "events": r.events,
                         "warnings": r.warnings,
+                        "table": t.to_json_with(None),
                     }))?
                     .as_bytes(),
                 )?;
@@ -342,7 +390,7 @@ fn run(cli: Cli) -> Result<Outcome> {
             writeln!(Printer::Stdout, "{}", t.to_text())?;
             if let Some(out) = &out {
                 status(&format!(
-                    "wrote {}: history.csv, summary.csv, summary.json",
+                    "wrote {}: history.csv (SI), accelerogram.csv (readings at the CG and the ends, for caskdrop accel), summary.csv, summary.json",
                     out.display()
                 ));
             }

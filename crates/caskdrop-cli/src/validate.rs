@@ -7,9 +7,10 @@ use anyhow::{bail, Context, Result};
 use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
 use caskdrop::package::Package;
 use caskdrop::pipeline::DropOptions;
+use caskdrop::units::UnitSystem;
 use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
 use caskdrop::validation::deck_edit::calibrated_deck;
-use caskdrop::validation::report::{similitude_at, validate_at};
+use caskdrop::validation::report::{similitude_units, validate_at};
 use caskdrop::validation::runner::AccelAt;
 use caskdrop::validation::tests_file::TestsFile;
 use clap::{Args, ValueEnum};
@@ -123,7 +124,7 @@ fn load_tests(tests: &Option<PathBuf>) -> Result<TestsFile> {
 }
 
 /// Run `caskdrop validate`.
-pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
+pub fn run_validate(a: &ValidateArgs, u: UnitSystem) -> Result<Outcome> {
     Plan::default()
         .input("deck", a.deck.as_deref())
         .input("--tests", a.tests.as_deref())
@@ -137,22 +138,32 @@ pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
         ..DropOptions::default()
     };
     let rep = validate_at(&p, &tests, &o, a.opts.accel_at.into())?;
-    let t = rep.table();
+    let t = rep.table(u);
     let sim = if a.similitude {
-        Some(similitude_at(&p, &tests, &o, a.opts.accel_at.into())?)
+        Some(similitude_units(&p, &tests, &o, a.opts.accel_at.into(), u)?)
     } else {
         None
     };
     if let Some(dir) = dir {
-        dir.write("validation.csv", t.to_csv().as_bytes())?;
+        let meta = crate::metadata(
+            a.deck.as_deref(),
+            &caskdrop::validation::report::model_text(&o.model),
+            u,
+        )?;
+        dir.write("validation.csv", t.to_csv_with(Some(&meta)).as_bytes())?;
         let mut md = t.to_markdown();
         md.push('\n');
         md.push_str(&rep.summary_table().to_markdown());
-        let mut json = serde_json::json!({ "validation": rep });
+        let mut json = serde_json::json!({
+            "metadata": meta,
+            "units": "Table 1's: deceleration g (contact force over weight), crush in, duration ms; errors %",
+            "validation": rep,
+            "table": t.to_json_with(None),
+        });
         if let Some((rows, st)) = &sim {
             md.push('\n');
             md.push_str(&st.to_markdown());
-            dir.write("similitude.csv", st.to_csv().as_bytes())?;
+            dir.write("similitude.csv", st.to_csv_with(Some(&meta)).as_bytes())?;
             json["similitude"] = serde_json::to_value(rows)?;
         }
         dir.write("validation.md", md.as_bytes())?;
@@ -181,7 +192,7 @@ pub fn run_validate(a: &ValidateArgs) -> Result<Outcome> {
 }
 
 /// Run `caskdrop calibrate`.
-pub fn run_calibrate(a: &CalibrateArgs) -> Result<Outcome> {
+pub fn run_calibrate(a: &CalibrateArgs, u: UnitSystem) -> Result<Outcome> {
     let text_out = Plan::default()
         .input("deck", Some(&a.deck))
         .input("--tests", a.tests.as_deref())
@@ -202,11 +213,11 @@ pub fn run_calibrate(a: &CalibrateArgs) -> Result<Outcome> {
     };
     let rep = calibrate(&p, &tests, &spec)?;
     let tables = [
-        rep.params_table(),
-        rep.residuals_table(),
+        rep.params_table(u),
+        rep.residuals_table(u),
         rep.sensitivity_table(),
-        rep.before.table_titled("Table 1 before calibration"),
-        rep.after.table_titled("Table 1 after calibration"),
+        rep.before.table_titled("Table 1 before calibration", u),
+        rep.after.table_titled("Table 1 after calibration", u),
     ];
     if let Some(dir) = report_dir {
         let md: Vec<String> = tables.iter().map(|t| t.to_markdown()).collect();

@@ -56,10 +56,14 @@ fn check_in_si_units() {
     let out = stdout(&o);
     assert!(out.contains("available crush [mm]"), "{out}");
     assert!(!out.contains("[in]"), "{out}");
-    // 16 in = 406.4 mm, 17.659 in = 448.5 mm, 25.060 in = 636.5 mm
-    assert_eq!(row_value(&out, "side"), "406.400");
-    assert_eq!(row_value(&out, "end"), "448.539");
-    assert_eq!(row_value(&out, "CG over corner"), "636.521");
+    // 16 in = 406.4 mm, 17.659 in = 448.5 mm, 25.060 in = 636.5 mm (0.1 mm, the precision rule)
+    assert_eq!(row_value(&out, "side"), "406.4");
+    assert_eq!(row_value(&out, "end"), "448.5");
+    assert_eq!(row_value(&out, "CG over corner"), "636.5");
+    assert!(
+        out.contains("drop height h") && out.contains("9.000  m"),
+        "{out}"
+    );
     assert!(out.contains("127913"), "{out}");
 }
 

@@ -54,7 +54,11 @@ fn slapdown_reports_both_impacts_and_the_secondary_contact() {
     ]);
     // the secondary impact is over the 60 g limit: the verdict is FAIL, exit code 1
     assert_eq!(code, 1, "{err}");
-    assert!(out.contains("FAIL: peak g over the limit"), "{out}");
+    assert!(
+        out.lines()
+            .any(|l| l.contains("FAIL") && l.contains("peak g over the limit")),
+        "{out}"
+    );
     assert!(
         out.contains("primary") && out.contains("secondary"),
         "{out}"

@@ -147,10 +147,14 @@ fn design_tables_follow_the_units_and_the_monte_carlo_is_reproducible() {
     let g = read(&a.join("governing.csv"));
     assert!(g.contains("least margin [mm]"), "{g}");
     assert!(read(&a.join("attachment.csv")).contains("[kN]"));
-    assert_eq!(
-        read(&a.join("monte_carlo_samples.json")),
-        read(&b.join("monte_carlo_samples.json"))
-    );
+    // the same samples (the metadata differ: the command names the folder, and the date)
+    let samples = |d: &Path| -> serde_json::Value {
+        serde_json::from_str::<serde_json::Value>(&read(&d.join("monte_carlo_samples.json")))
+            .unwrap()["samples"]
+            .clone()
+    };
+    assert!(samples(&a).as_array().is_some_and(|v| v.len() == 40));
+    assert_eq!(samples(&a), samples(&b));
     assert!(read(&a.join("exceedance.csv")).contains("peak g > 60.0 g"));
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);

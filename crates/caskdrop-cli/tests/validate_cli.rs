@@ -38,7 +38,8 @@ fn validate_writes_csv_json_markdown() {
     assert!(out.contains("caskdrop validate"));
     assert!(out.contains("geometry inferred"));
     assert!(out.contains("similitude"));
-    assert!(out.contains("61.0 / 45.2"));
+    // B's two duration readings: a row each
+    assert!(out.contains("61.0") && out.contains("45.2"));
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("validation.json")).unwrap()).unwrap();
     let cases = json["validation"]["cases"].as_array().unwrap();
@@ -46,9 +47,13 @@ fn validate_writes_csv_json_markdown() {
     assert!(cases[0]["caskdrop"]["decel_g"].as_f64().unwrap() > 0.0);
     assert_eq!(json["similitude"].as_array().unwrap().len(), 15);
     let csv = std::fs::read_to_string(d.join("validation.csv")).unwrap();
-    assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count(), 16);
+    // a header and 5 x 3 rows, B's duration twice
+    assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count(), 17);
     let md = std::fs::read_to_string(d.join("validation.md")).unwrap();
-    assert!(md.contains("| D2 slapdown, secondary impact |"));
+    assert!(md.contains("| D2 | slapdown, secondary impact |"));
+    assert!(json["metadata"]["deck_sha256"]
+        .as_str()
+        .is_some_and(|h| h.len() == 64));
 }
 
 #[test]

@@ -805,6 +805,11 @@ pub fn load_deck(path: &Path) -> Result<Package, DeckError> {
     parse_deck(&src, &path.display().to_string(), path.parent())
 }
 
+/// The text of a deck file (for its hash and its echo in a report), or an error naming it.
+pub fn read_deck_text(path: &Path) -> Result<String, DeckError> {
+    read_deck_file(path)
+}
+
 /// The text of a deck file, or an error naming it.
 fn read_deck_file(path: &Path) -> Result<String, DeckError> {
     std::fs::read_to_string(path).map_err(|e| DeckError {

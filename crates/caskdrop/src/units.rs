@@ -500,6 +500,186 @@ impl UnitSystem {
     }
 }
 
+/// A quantity as a table or plot shows it: which conversion, which unit and how many decimals.
+/// The decimals are the precision rule of every output: about the same resolution in both
+/// systems (0.001 in = 0.025 mm against 0.1 mm; 0.1 psi against 1 kPa; 0.1 kip against 0.1 kN;
+/// 0.01 in^2 = 6.5 mm^2 against 10 mm^2), never more digits than the model's accuracy warrants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shown {
+    /// a crush or a dimension: in (3 decimals) or mm (1)
+    Length,
+    /// a position or a large dimension of the package: in (2 decimals) or mm (0)
+    Position,
+    /// a drop height: ft (2 decimals) or m (3)
+    Height,
+    /// an area: in^2 (2 decimals) or m^2 (5)
+    Area,
+    /// a force: kip (1 decimal) or kN (1)
+    Force,
+    /// an energy: kip in (1 decimal) or kJ (2)
+    Energy,
+    /// a stiffness: lbf/in or kN/m, 4 significant decimals in scientific notation
+    Stiffness,
+    /// a mass: lb or kg (0 decimals)
+    Mass,
+    /// a moment of inertia: lb in^2 or kg m^2, scientific
+    Inertia,
+    /// a pressure: psi (1 decimal) or MPa (3)
+    Pressure,
+    /// a velocity: ft/s or m/s (3 decimals)
+    Velocity,
+    /// a deceleration in g (2 decimals), either system
+    Decel,
+    /// a time in ms (2 decimals), either system
+    TimeMs,
+    /// an angle in deg (3 decimals), either system
+    AngleDeg,
+    /// a ratio without unit (3 decimals)
+    Ratio,
+    /// a percentage (1 decimal)
+    Percent,
+    /// a temperature in C (1 decimal), either system
+    Celsius,
+}
+
+impl Shown {
+    /// Every kind (for tests).
+    pub const ALL: [Shown; 17] = [
+        Shown::Length,
+        Shown::Position,
+        Shown::Height,
+        Shown::Area,
+        Shown::Force,
+        Shown::Energy,
+        Shown::Stiffness,
+        Shown::Mass,
+        Shown::Inertia,
+        Shown::Pressure,
+        Shown::Velocity,
+        Shown::Decel,
+        Shown::TimeMs,
+        Shown::AngleDeg,
+        Shown::Ratio,
+        Shown::Percent,
+        Shown::Celsius,
+    ];
+}
+
+/// How a shown quantity is written: fixed decimals or scientific notation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Precision {
+    /// this many decimals
+    Fixed(usize),
+    /// scientific notation, this many decimals of the mantissa
+    Sci(usize),
+}
+
+impl UnitSystem {
+    /// The value in this system's unit of `what`, from the value the library holds: SI for the
+    /// dimensioned quantities (s for [`Shown::TimeMs`], K for [`Shown::Celsius`]), g for
+    /// [`Shown::Decel`] and degrees for [`Shown::AngleDeg`] (unchanged), ratios and percentages
+    /// unchanged.
+    pub fn value(self, what: Shown, si: f64) -> f64 {
+        match what {
+            Shown::Length => self.length(si),
+            Shown::Position => self.length(si),
+            Shown::Height => match self {
+                UnitSystem::Us => si / FOOT,
+                UnitSystem::Si => si,
+            },
+            Shown::Area => self.area(si),
+            Shown::Force => self.force(si),
+            Shown::Energy => self.energy(si),
+            Shown::Stiffness => self.stiffness(si),
+            Shown::Mass => self.mass(si),
+            Shown::Inertia => match self {
+                UnitSystem::Us => si / (POUND_MASS * INCH * INCH),
+                UnitSystem::Si => si,
+            },
+            Shown::Pressure => self.pressure(si),
+            Shown::Velocity => self.velocity(si),
+            Shown::TimeMs => si * 1e3,
+            Shown::Decel | Shown::AngleDeg | Shown::Ratio | Shown::Percent => si,
+            Shown::Celsius => si - 273.15,
+        }
+    }
+
+    /// The unit of `what` in this system ("-" for ratios).
+    pub fn unit(self, what: Shown) -> &'static str {
+        match what {
+            Shown::Length | Shown::Position => self.length_unit(),
+            Shown::Height => match self {
+                UnitSystem::Us => "ft",
+                UnitSystem::Si => "m",
+            },
+            Shown::Area => self.area_unit(),
+            Shown::Force => self.force_unit(),
+            Shown::Energy => self.energy_unit(),
+            Shown::Stiffness => self.stiffness_unit(),
+            Shown::Mass => self.mass_unit(),
+            Shown::Inertia => match self {
+                UnitSystem::Us => "lb in^2",
+                UnitSystem::Si => "kg m^2",
+            },
+            Shown::Pressure => self.pressure_unit(),
+            Shown::Velocity => self.velocity_unit(),
+            Shown::Decel => "g",
+            Shown::TimeMs => "ms",
+            Shown::AngleDeg => "deg",
+            Shown::Ratio => "-",
+            Shown::Percent => "%",
+            Shown::Celsius => "C",
+        }
+    }
+
+    /// The precision rule: how `what` is written in this system.
+    pub fn precision(self, what: Shown) -> Precision {
+        use Precision::{Fixed, Sci};
+        let us = self == UnitSystem::Us;
+        match what {
+            Shown::Length => Fixed(if us { 3 } else { 1 }),
+            Shown::Position => Fixed(if us { 2 } else { 0 }),
+            Shown::Height => Fixed(if us { 2 } else { 3 }),
+            Shown::Area => Fixed(if us { 2 } else { 5 }),
+            Shown::Force => Fixed(1),
+            Shown::Energy => Fixed(if us { 1 } else { 2 }),
+            Shown::Stiffness | Shown::Inertia => Sci(4),
+            Shown::Mass => Fixed(0),
+            Shown::Pressure => Fixed(if us { 1 } else { 3 }),
+            Shown::Velocity => Fixed(3),
+            Shown::Decel | Shown::TimeMs => Fixed(2),
+            Shown::AngleDeg | Shown::Ratio => Fixed(3),
+            Shown::Percent | Shown::Celsius => Fixed(1),
+        }
+    }
+
+    /// `what` as text with its unit, e.g. "16.000 in", "406.4 mm" (non-finite: "-").
+    pub fn show(self, what: Shown, si: f64) -> String {
+        let v = self.value(what, si);
+        if !v.is_finite() {
+            return "-".into();
+        }
+        let s = match self.precision(what) {
+            Precision::Fixed(d) => format!("{v:.d$}"),
+            Precision::Sci(d) => format!("{v:.d$e}"),
+        };
+        // a rounded tiny negative is a zero
+        let s = match s.strip_prefix('-') {
+            Some(r) if r.chars().all(|c| c == '0' || c == '.') => r.to_string(),
+            _ => s,
+        };
+        match self.unit(what) {
+            "-" => s,
+            u => format!("{s} {u}"),
+        }
+    }
+
+    /// The header of a column of `what`: "name [unit]".
+    pub fn header(self, name: &str, what: Shown) -> String {
+        format!("{name} [{}]", self.unit(what))
+    }
+}
+
 impl fmt::Display for UnitSystem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {

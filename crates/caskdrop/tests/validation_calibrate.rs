@@ -24,7 +24,13 @@ fn synthetic(noise: &[f64]) -> TestsFile {
     let p = caskdrop::deck::builtin_example().unwrap();
     let mut tests = TestsFile::builtin().unwrap();
     let cases = plan_cases(&p, &tests, &TABLE1_IDS).unwrap();
-    let r = Runner::new(&p, cases, tests.test_scale(), Model::Paper).unwrap();
+    let r = Runner::new(
+        &p,
+        cases,
+        tests.test_scale(),
+        Model::Paper { carry_spin: false },
+    )
+    .unwrap();
     let mut q = r.package.clone();
     for (n, v) in TRUTH {
         resolve(&p, n).unwrap().set(&mut q, v);

@@ -26,7 +26,7 @@ fn a_missing_case_is_named() {
         .retain(|c| c["id"] != "D2");
     let t = parse(&v).unwrap();
     let p = caskdrop::deck::builtin_example().unwrap();
-    match validate(&p, &t, Model::Paper) {
+    match validate(&p, &t, Model::Paper { carry_spin: false }) {
         Err(ValidationError::MissingCase { id, .. }) => assert_eq!(id, "D2"),
         other => panic!("{other:?}"),
     }
@@ -54,7 +54,7 @@ fn an_angle_that_does_not_fit_the_deck_is_refused() {
                 c["theta_deg"] = theta.into();
             }
         }
-        match validate(&p, &parse(&v).unwrap(), Model::Paper) {
+        match validate(&p, &parse(&v).unwrap(), Model::Paper { carry_spin: false }) {
             Err(ValidationError::AngleMismatch { id: got, .. }) => assert_eq!(got, id),
             other => panic!("{id}: {other:?}"),
         }

@@ -2,9 +2,10 @@
 //! spin, and per-zone lock-up strains (parameter, deck override, synthetic recovery).
 
 use caskdrop::deck::{parse_deck, HISTAR100_TOML};
-use caskdrop::dynamics::Model;
+use caskdrop::dynamics::{Friction, Model};
 use caskdrop::material::PressureLaw;
 use caskdrop::pipeline::DropOptions;
+use caskdrop::units::UnitSystem;
 use caskdrop::validation::calibrate::{calibrate, CalibrationSpec};
 use caskdrop::validation::deck_edit::calibrated_deck;
 use caskdrop::validation::params::resolve;
@@ -14,7 +15,9 @@ use caskdrop::validation::tests_file::{Readings, TestsFile, TABLE1_IDS};
 
 fn planar() -> DropOptions {
     DropOptions {
-        model: Model::Planar,
+        model: Model::Planar {
+            friction: Friction::None,
+        },
         ..DropOptions::default()
     }
 }
@@ -56,7 +59,7 @@ fn impact_end_reading_moves_only_the_rotating_impacts_decelerations() {
             _ => {}
         }
     }
-    assert!(end.table().title.contains("impact end"));
+    assert!(end.table(UnitSystem::Us).title.contains("impact end"));
 }
 
 #[test]
@@ -66,17 +69,12 @@ fn paper_spin_strengthens_the_paper_models_secondary_impact() {
     // 6.2 m/s, dynamics/paper.rs), so D2's deceleration grows; A, B, C (single impacts) stay.
     let p = caskdrop::deck::builtin_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
-    let lit = validate_at(&p, &tests, &DropOptions::default(), AccelAt::Cg).unwrap();
-    let spin = validate_at(
-        &p,
-        &tests,
-        &DropOptions {
-            paper_carry_spin: true,
-            ..DropOptions::default()
-        },
-        AccelAt::Cg,
-    )
-    .unwrap();
+    let paper = |carry_spin| DropOptions {
+        model: Model::Paper { carry_spin },
+        ..DropOptions::default()
+    };
+    let lit = validate_at(&p, &tests, &paper(false), AccelAt::Cg).unwrap();
+    let spin = validate_at(&p, &tests, &paper(true), AccelAt::Cg).unwrap();
     let d = |r: &caskdrop::validation::report::ValidationReport, id: &str| {
         r.cases
             .iter()
@@ -94,7 +92,7 @@ fn paper_spin_strengthens_the_paper_models_secondary_impact() {
         d(&spin, "D2"),
         d(&lit, "D2")
     );
-    assert!(spin.table().title.contains("spin carried"));
+    assert!(spin.table(UnitSystem::Us).title.contains("spin carried"));
 }
 
 #[test]
@@ -183,7 +181,9 @@ fn per_zone_lockup_fit_recovers_a_synthetic_truth() {
     }
     let spec = CalibrationSpec {
         fit: truth.iter().map(|(n, _)| n.to_string()).collect(),
-        model: Model::Planar,
+        model: Model::Planar {
+            friction: Friction::None,
+        },
         ..CalibrationSpec::default()
     };
     let rep = calibrate(&p, &tests, &spec).unwrap();

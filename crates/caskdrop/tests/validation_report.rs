@@ -3,33 +3,40 @@
 
 use caskdrop::deck::{parse_deck, HISTAR100_TOML};
 use caskdrop::dynamics::Model;
+use caskdrop::units::UnitSystem;
 use caskdrop::validation::report::{similitude, validate, Quantity};
 use caskdrop::validation::tests_file::TestsFile;
 
-fn cell_number(s: &str) -> f64 {
-    s.parse::<f64>()
-        .unwrap_or_else(|_| panic!("'{s}' is not a number"))
+fn cell_number(c: &caskdrop::report::table::Cell) -> f64 {
+    c.number()
+        .unwrap_or_else(|| panic!("'{c}' is not a number"))
 }
 
 #[test]
 fn table_structure_and_every_number_is_computed() {
     let p = caskdrop::deck::builtin_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
-    let rep = validate(&p, &tests, Model::Paper).unwrap();
-    let t = rep.table();
-    assert_eq!(t.headers.len(), 9);
-    assert_eq!(t.rows.len(), 5 * 3, "5 cases x 3 quantities");
+    let rep = validate(&p, &tests, Model::Paper { carry_spin: false }).unwrap();
+    let t = rep.table(UnitSystem::Us);
+    assert_eq!(t.headers.len(), 12);
+    assert_eq!(
+        t.rows.len(),
+        5 * 3 + 1,
+        "5 cases x 3 quantities, B's duration twice"
+    );
     for r in &t.rows {
-        assert_eq!(r.len(), 9);
-        let v = cell_number(&r[3]);
+        assert_eq!(r.len(), 12);
+        let v = cell_number(&r[6]);
         assert!(v.is_finite() && v > 0.0, "caskdrop cell {v} in {r:?}");
     }
-    // B compares the external crush, and shows the two duration readings with both errors
+    // B compares the external crush, and has a row per duration reading with its error
     let b_crush = &t.rows[4];
-    assert_eq!(b_crush[2], "external crush [in]");
-    let b_dur = &t.rows[5];
-    assert_eq!(b_dur[5], "61.0 / 45.2");
-    assert_eq!(b_dur[6].split(" / ").count(), 2);
+    assert_eq!(b_crush[3], "external crush");
+    assert_eq!(b_crush[4], "in");
+    let (b1, b2) = (&t.rows[5], &t.rows[6]);
+    assert_eq!((cell_number(&b1[8]), cell_number(&b2[8])), (61.0, 45.2));
+    assert_eq!((cell_number(&b1[5]), cell_number(&b2[5])), (1.0, 2.0));
+    assert_ne!(cell_number(&b1[9]), cell_number(&b2[9]));
     // the paper's mean errors are the published table's: 2.7 % decel, 11.6 % crush
     let dec = rep
         .summary
@@ -54,9 +61,9 @@ fn table_structure_and_every_number_is_computed() {
     // markdown and CSV carry the same rows
     assert_eq!(
         t.to_csv().lines().filter(|l| !l.starts_with('#')).count(),
-        16
+        17
     );
-    assert!(t.to_markdown().contains("| A end drop, 90 deg |"));
+    assert!(t.to_markdown().contains("| A | end drop, 90 deg |"));
 }
 
 #[test]
@@ -70,9 +77,9 @@ fn changing_a_crush_strength_changes_the_predictions_only() {
     );
     assert_ne!(text, HISTAR100_TOML);
     let stronger = parse_deck(&text, "modified", None).unwrap();
-    let r0 = validate(&base, &tests, Model::Paper).unwrap();
-    let r1 = validate(&stronger, &tests, Model::Paper).unwrap();
-    let (t0, t1) = (r0.table(), r1.table());
+    let r0 = validate(&base, &tests, Model::Paper { carry_spin: false }).unwrap();
+    let r1 = validate(&stronger, &tests, Model::Paper { carry_spin: false }).unwrap();
+    let (t0, t1) = (r0.table(UnitSystem::Us), r1.table(UnitSystem::Us));
     // zone E (end core) carries the end drop: its deceleration rises, its crush falls
     let a0 = r0.cases[0].caskdrop.as_ref().unwrap();
     let a1 = r1.cases[0].caskdrop.as_ref().unwrap();
@@ -90,11 +97,11 @@ fn changing_a_crush_strength_changes_the_predictions_only() {
     );
     // the paper's and the measured columns stay the same
     for (x, y) in t0.rows.iter().zip(&t1.rows) {
-        assert_eq!(x[4], y[4]);
-        assert_eq!(x[5], y[5]);
         assert_eq!(x[7], y[7]);
+        assert_eq!(x[8], y[8]);
+        assert_eq!(x[10], y[10]);
     }
-    assert_ne!(t0.rows[0][3], t1.rows[0][3]);
+    assert_ne!(t0.rows[0][6], t1.rows[0][6]);
 }
 
 #[test]
@@ -104,7 +111,7 @@ fn similitude_differences_are_gravity_sized() {
     // of 1 g / (peak g) in deceleration (a few %), and much less in crush and duration.
     let p = caskdrop::deck::builtin_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
-    let (rows, t) = similitude(&p, &tests, Model::Paper).unwrap();
+    let (rows, t) = similitude(&p, &tests, Model::Paper { carry_spin: false }).unwrap();
     assert_eq!(rows.len(), 15);
     assert_eq!(t.rows.len(), 15);
     for r in rows
@@ -132,15 +139,20 @@ fn bottoming_is_shown_not_hidden() {
         1,
     );
     let weak = parse_deck(&text, "weak", None).unwrap();
-    let rep = validate(&weak, &TestsFile::builtin().unwrap(), Model::Paper).unwrap();
+    let rep = validate(
+        &weak,
+        &TestsFile::builtin().unwrap(),
+        Model::Paper { carry_spin: false },
+    )
+    .unwrap();
     let a = rep.cases[0].caskdrop.as_ref().unwrap();
     let b = a.bottoming_in.expect("the end drop bottoms out");
     assert!((b - 17.659).abs() < 0.01, "bottoming at {b} in");
-    let t = rep.table();
+    let t = rep.table(UnitSystem::Us);
     for r in &t.rows[0..3] {
-        assert!(r[8].starts_with("BOTTOMS OUT"), "{r:?}");
+        assert!(r[11].shown().starts_with("BOTTOMS OUT"), "{r:?}");
     }
     assert!(t.rows[3..]
         .iter()
-        .all(|r| !r[8].starts_with("BOTTOMS OUT at 17.66")));
+        .all(|r| !r[11].shown().starts_with("BOTTOMS OUT at 17.66")));
 }

@@ -15,16 +15,19 @@
 pub mod attachment;
 pub mod cases;
 pub mod monte_carlo;
+pub mod problems;
 pub mod rng;
 pub mod spec;
 pub mod study;
 pub mod tables;
+pub mod verdict;
 
 pub use attachment::{attachment_demand, AttachmentDemand};
 pub use cases::{apply_case, nominal_case, tolerance_cases, ToleranceCase};
 pub use monte_carlo::{McResult, McSample};
 pub use spec::{DesignSpec, Distribution, MonteCarloSpec, ZoneCoupling, ZoneFactors};
 pub use study::{check_step, Criterion, DesignPoint, Envelope, Governing, Study, SweepAngle};
+pub use verdict::{design_verdict, DesignVerdict};
 
 use crate::crush::CrushError;
 use crate::pipeline::DropError;
@@ -62,18 +65,17 @@ pub enum DesignError {
 }
 
 /// The attachment demand at each governing case of an envelope (re-running those drops for
-/// their time histories): (label "criterion: case at theta", demands of both limiters).
+/// their time histories): (index of the point in [`Envelope::points`], demands of both
+/// limiters), each point once.
 pub fn governing_attachment(
     s: &Study,
     e: &Envelope,
-) -> Result<Vec<(String, Vec<AttachmentDemand>)>, DesignError> {
-    let mut out: Vec<(String, Vec<AttachmentDemand>)> = Vec::new();
-    let mut seen: Vec<usize> = Vec::new();
+) -> Result<Vec<(usize, Vec<AttachmentDemand>)>, DesignError> {
+    let mut out: Vec<(usize, Vec<AttachmentDemand>)> = Vec::new();
     for g in &e.governing {
-        if seen.contains(&g.point) {
+        if out.iter().any(|(i, _)| *i == g.point) {
             continue;
         }
-        seen.push(g.point);
         let p = &e.points[g.point];
         if p.error.is_some() {
             continue;
@@ -81,15 +83,7 @@ pub fn governing_attachment(
         let case = &s.cases[p.case];
         let (r, _) = s.run(case, p.theta_deg)?;
         let pkg = apply_case(&s.package, case)?;
-        out.push((
-            format!(
-                "{}: {} at {:.3} deg",
-                g.criterion.name(),
-                case.label,
-                p.theta_deg
-            ),
-            attachment_demand(&pkg, &r),
-        ));
+        out.push((g.point, attachment_demand(&pkg, &r)));
     }
     Ok(out)
 }

@@ -3,6 +3,7 @@
 //! computed once per geometry and the F-d curves once per strength set.
 
 use super::cases::{apply_case, nominal_case, tolerance_cases, ToleranceCase};
+use super::problems::{group_problems, ProblemGroup};
 use super::spec::DesignSpec;
 use super::DesignError;
 use crate::dynamics::{ImpactKind, ImpactSummary, Limiter, Response, ResponseKind};
@@ -400,8 +401,10 @@ pub fn governing_point(points: &[DesignPoint], c: Criterion) -> Option<(usize, f
 pub struct Verdict {
     /// every point passes
     pub pass: bool,
-    /// what fails, one line each
+    /// what fails, one line per cause (the lines of [`Verdict::problems`])
     pub failures: Vec<String>,
+    /// the problems grouped by cause, each once with its points, angles and cases
+    pub problems: Vec<ProblemGroup>,
 }
 
 /// The design envelope: every point, the governing case per criterion and the verdict.
@@ -659,7 +662,7 @@ impl Study {
                 })
             })
             .collect();
-        let verdict = verdict(&points, &self.cases, limit_g);
+        let verdict = verdict(&points, &self.cases, limit_g, self.theta_step_deg);
         Envelope {
             limit_g,
             slapdown_critical_deg: critical,
@@ -745,58 +748,43 @@ pub fn golden_max(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> (f64, f64
     best
 }
 
-/// The verdict: fail on any point over the g limit, any bottoming (listed with its angles, per
-/// case) and any drop that could not be computed.
-pub fn verdict(points: &[DesignPoint], cases: &[ToleranceCase], limit_g: f64) -> Verdict {
+/// The verdict: fail on any point over the g limit, any bottoming and any drop that could not
+/// be computed or did not finish; the problems grouped by cause ([`group_problems`]), each once
+/// with its angle ranges (`step_deg` is the sweep step that joins angles into ranges) and case
+/// count.
+pub fn verdict(
+    points: &[DesignPoint],
+    cases: &[ToleranceCase],
+    limit_g: f64,
+    step_deg: f64,
+) -> Verdict {
+    let problems = group_problems(points, cases, limit_g, step_deg);
     let mut failures = Vec::new();
-    let over = points.iter().filter(|p| p.peak_g > limit_g).count();
-    if let Some(w) = governing_point(points, Criterion::PeakG)
-        .map(|(i, _)| &points[i])
-        .filter(|w| w.peak_g > limit_g)
-    {
-        failures.push(format!(
-            "peak g over the {limit_g:.1} g limit at {} of {} points; worst {:.2} g at theta = {:.3} deg ({})",
-            over,
-            points.len(),
-            w.peak_g,
-            w.theta_deg,
-            cases[w.case].label
-        ));
-    }
-    // bottoming: one line per distinct list of angles, naming the cases that share it
-    let mut groups: Vec<(String, Vec<&str>)> = Vec::new();
-    for (ci, c) in cases.iter().enumerate() {
-        let angles: Vec<String> = points
-            .iter()
-            .filter(|p| p.case == ci && p.bottoming)
-            .map(|p| format!("{:.3}", p.theta_deg))
-            .collect();
-        if angles.is_empty() {
-            continue;
+    for g in &problems {
+        let mut line = g.line(points.len(), cases.len());
+        if let Some((v, i)) = g.worst {
+            let w = &points[i];
+            match g.cause {
+                super::problems::Cause::OverLimit => line.push_str(&format!(
+                    "; limit {limit_g:.1} g, worst {v:.2} g at theta = {} deg ({})",
+                    super::problems::short_number(w.theta_deg),
+                    cases[w.case].label
+                )),
+                _ => {
+                    let _ = v;
+                    line.push_str(&format!(
+                        "; deepest at theta = {} deg ({})",
+                        super::problems::short_number(w.theta_deg),
+                        cases[w.case].label
+                    ))
+                }
+            }
         }
-        let key = angles.join(", ");
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, v)) => v.push(&c.label),
-            None => groups.push((key, vec![&c.label])),
-        }
-    }
-    for (angles, labels) in groups {
-        failures.push(format!(
-            "BOTTOMS OUT (overpack contact) at theta = {angles} deg in case{} {}",
-            if labels.len() > 1 { "s" } else { "" },
-            labels.join("; ")
-        ));
-    }
-    for p in points.iter().filter(|p| p.error.is_some()) {
-        failures.push(format!(
-            "drop failed at theta = {:.3} deg ({}): {}",
-            p.theta_deg,
-            cases[p.case].label,
-            p.error.as_deref().unwrap_or("")
-        ));
+        failures.push(line);
     }
     Verdict {
         pass: failures.is_empty(),
         failures,
+        problems,
     }
 }

@@ -1,59 +1,196 @@
 //! Tables of a design study (text, CSV, JSON through [`Table`]), in the chosen unit system.
+//!
+//! Every table that names a tolerance case gives it as its index into the study's case list
+//! ("case") and as numeric columns: the crush-strength factor (one per zone when the zones take
+//! different factors), the weight factor and the temperature. Decelerations are accelerometer
+//! readings: the contact force over the weight, z F / (M g), at the CG.
 
 use super::attachment::AttachmentDemand;
-use super::cases::celsius;
+use super::cases::{celsius, ToleranceCase};
 use super::monte_carlo::{McResult, Stats};
-use super::study::{Envelope, Study};
+use super::problems::{causes, Cause};
+use super::study::{Criterion, DesignPoint, Envelope, ImpactResult, Study};
+use super::verdict::{DesignVerdict, Status};
 use crate::report::fd::inferred_note;
-use crate::report::table::{f, Table};
-use crate::units::UnitSystem;
+use crate::report::table::{num, q, q_opt, Cell, Table};
+use crate::units::{Shown, UnitSystem};
 
-/// Every point of the envelope: angle, case, per impact peak g, crush, available crush, margin,
-/// duration, bottoming and pass/fail.
+/// The note every table with decelerations carries.
+pub const DECEL_NOTE: &str = "deceleration: the contact force over the weight, z F / (M g), at the CG (what an accelerometer there reads, in g)";
+
+/// The case columns' headers: "case" (index into the case list), the strength factor(s), the
+/// weight factor and the temperature.
+pub fn case_headers(s: &Study) -> Vec<String> {
+    let mut h = vec!["case".to_string()];
+    if s.cases.iter().all(|c| c.crush_factor.is_some()) {
+        h.push("strength factor [-]".into());
+    } else {
+        for z in super::cases::zone_names(&s.package) {
+            h.push(format!("strength factor {z} [-]"));
+        }
+    }
+    h.push("weight factor [-]".into());
+    h.push("T [C]".into());
+    h
+}
+
+/// The case columns of case `ci` (see [`case_headers`]).
+pub fn case_cells(s: &Study, ci: usize) -> Vec<Cell> {
+    let Some(c) = s.cases.get(ci) else {
+        return vec![Cell::Empty; case_headers(s).len()];
+    };
+    let mut v: Vec<Cell> = vec![ci.into()];
+    if s.cases.iter().all(|c| c.crush_factor.is_some()) {
+        v.push(factor(c.crush_factor.unwrap_or(f64::NAN)));
+    } else {
+        v.extend(c.zone_factors.iter().map(|&f| factor(f)));
+    }
+    v.push(factor(c.weight_factor));
+    v.push(num(celsius(c.temperature), 1));
+    v
+}
+
+fn factor(f: f64) -> Cell {
+    Cell::Num(f, crate::report::table::Fmt::Trim(4))
+}
+
+/// The list of tolerance cases: index, label, factors, temperature, and the mass and zone
+/// strengths they give.
+pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
+    let zones = super::cases::zone_names(&s.package);
+    let mut h = case_headers(s);
+    h.push("label".into());
+    h.push(u.header("mass", Shown::Mass));
+    for z in &zones {
+        h.push(u.header(&format!("p_c {z}"), Shown::Pressure));
+    }
+    let mut t = Table::with_headers(
+        format!("caskdrop design: tolerance cases, {}", s.package.name),
+        h,
+    );
+    for (ci, c) in s.cases.iter().enumerate() {
+        let mut row = case_cells(s, ci);
+        row.push(c.label.clone().into());
+        let p = super::cases::apply_case(&s.package, c).ok();
+        row.push(
+            p.as_ref()
+                .map_or(Cell::Empty, |p| q(u, Shown::Mass, p.mass)),
+        );
+        for z in 0..zones.len() {
+            row.push(p.as_ref().map_or(Cell::Empty, |p| {
+                q(
+                    u,
+                    Shown::Pressure,
+                    p.limiters[0].geometry.zones.zones[z].crush_strength,
+                )
+            }));
+        }
+        t.row(row);
+    }
+    t.note("crush strengths: p_c = nominal x zone factor x the material's temperature factor; weight: mass and inertia x factor (limiter masses unchanged)");
+    if let Some(n) = coinciding_cases_note(s) {
+        t.note(n);
+    }
+    t
+}
+
+/// Cases that give the same package (same strengths, same mass): e.g. a temperature factor of 1
+/// at every temperature makes the temperature cases copies of each other. None when all differ.
+pub fn coinciding_cases_note(s: &Study) -> Option<String> {
+    let key = |c: &ToleranceCase| -> Option<Vec<u64>> {
+        let p = super::cases::apply_case(&s.package, c).ok()?;
+        let mut k = vec![p.mass.to_bits()];
+        for l in &p.limiters {
+            k.extend(
+                l.geometry
+                    .zones
+                    .zones
+                    .iter()
+                    .map(|z| z.crush_strength.to_bits()),
+            );
+        }
+        Some(k)
+    };
+    let keys: Vec<Option<Vec<u64>>> = s.cases.iter().map(key).collect();
+    let mut distinct: Vec<&Vec<u64>> = Vec::new();
+    for k in keys.iter().flatten() {
+        if !distinct.contains(&k) {
+            distinct.push(k);
+        }
+    }
+    (distinct.len() < s.cases.len()).then(|| {
+        format!(
+            "WARNING: the {} tolerance cases are only {} distinct packages (cases with the same crush strengths and mass coincide{}): the envelope repeats them",
+            s.cases.len(),
+            distinct.len(),
+            if s.package.materials.iter().all(|m| m.temperature_factor.iter().all(|(_, k)| *k == 1.0)) {
+                "; every material's temperature factor is 1, so the temperatures change nothing"
+            } else {
+                ""
+            }
+        )
+    })
+}
+
+/// The verdict of a point as a word: pass, FAIL, did not finish or drop failed.
+pub fn point_verdict(p: &DesignPoint) -> &'static str {
+    if p.pass {
+        "pass"
+    } else if p.error.is_some() && p.kind == "error" {
+        "drop failed"
+    } else if !p.finished {
+        "did not finish"
+    } else {
+        "FAIL"
+    }
+}
+
+/// Every point of the envelope: case, angle, per impact peak g, crush, available crush, margin,
+/// duration, bottoming and the verdict.
 pub fn points_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
-    let lu = u.length_unit();
-    let h = [
-        "case".to_string(),
-        "theta [deg]".into(),
+    let l = |n: &str| u.header(n, Shown::Length);
+    let mut h = case_headers(s);
+    h.extend([
+        "theta [deg]".to_string(),
         "angle".into(),
         "kind".into(),
-        "peak g primary".into(),
-        "peak g secondary".into(),
-        format!("crush primary [{lu}]"),
-        format!("available primary [{lu}]"),
-        format!("margin primary [{lu}]"),
-        format!("crush secondary [{lu}]"),
-        format!("available secondary [{lu}]"),
-        format!("margin secondary [{lu}]"),
+        "peak g primary [g]".into(),
+        "peak g secondary [g]".into(),
+        l("crush primary"),
+        l("available primary"),
+        l("margin primary"),
+        l("crush secondary"),
+        l("available secondary"),
+        l("margin secondary"),
         "duration primary [ms]".into(),
         "duration secondary [ms]".into(),
         "bottoming".into(),
         "verdict".into(),
-    ];
-    let hr: Vec<&str> = h.iter().map(String::as_str).collect();
-    let mut t = Table::new(
+        "error".into(),
+    ]);
+    let mut t = Table::with_headers(
         format!(
             "caskdrop design: every point ({} drops), {}",
             e.points.len(),
             s.package.name
         ),
-        &hr,
+        h,
     );
     for p in &e.points {
-        let imp = |i: &Option<super::study::ImpactResult>, k: usize| -> String {
-            i.as_ref().map_or(String::new(), |i| match k {
-                0 => f(i.peak_g, 2),
-                1 => f(u.length(i.crush), 3),
-                2 => f(u.length(i.available), 3),
-                3 => f(u.length(i.margin), 3),
-                _ => f(i.duration * 1e3, 2),
+        let imp = |i: &Option<ImpactResult>, k: usize| -> Cell {
+            i.as_ref().map_or(Cell::Empty, |i| match k {
+                0 => q(u, Shown::Decel, i.peak_g),
+                1 => q(u, Shown::Length, i.crush),
+                2 => q(u, Shown::Length, i.available),
+                3 => q(u, Shown::Length, i.margin),
+                _ => q(u, Shown::TimeMs, i.duration),
             })
         };
-        t.row(vec![
-            s.cases[p.case].label.clone(),
-            f(p.theta_deg, 3),
-            p.angle_label.clone(),
-            p.kind.clone(),
+        let mut row = case_cells(s, p.case);
+        row.extend([
+            q(u, Shown::AngleDeg, p.theta_deg),
+            p.angle_label.clone().into(),
+            p.kind.clone().into(),
             imp(&p.primary, 0),
             imp(&p.secondary, 0),
             imp(&p.primary, 1),
@@ -64,17 +201,11 @@ pub fn points_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
             imp(&p.secondary, 3),
             imp(&p.primary, 4),
             imp(&p.secondary, 4),
-            if p.bottoming {
-                "BOTTOMS OUT".into()
-            } else {
-                "no".into()
-            },
-            match (&p.error, p.pass) {
-                (Some(e), _) => format!("FAIL: {e}"),
-                (None, true) => "pass".into(),
-                (None, false) => "FAIL".into(),
-            },
+            p.bottoming.into(),
+            point_verdict(p).into(),
+            p.error.clone().map_or(Cell::Empty, Cell::Text),
         ]);
+        t.row(row);
     }
     notes(&mut t, s, e);
     t
@@ -82,9 +213,11 @@ pub fn points_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
 
 fn notes(t: &mut Table, s: &Study, e: &Envelope) {
     t.note(format!(
-        "acceptance: peak rigid-body deceleration <= {:.1} g at the CG (paper section 2, objective i); no overpack contact: crush < available crush (objective iii)",
+        "acceptance: peak deceleration <= {:.1} g at the CG (paper section 2, objective i); no overpack contact: crush < available crush (objective iii)",
         e.limit_g
     ));
+    t.note(DECEL_NOTE);
+    t.note("case: index into the tolerance case list (cases.csv; envelope.json \"cases\")");
     if let Some(n) = inferred_note(&s.package) {
         t.note(n);
     }
@@ -92,20 +225,21 @@ fn notes(t: &mut Table, s: &Study, e: &Envelope) {
 
 /// The governing case per criterion, with the point's values and verdict.
 pub fn governing_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
-    let lu = u.length_unit();
-    let h = [
+    let mut h = vec![
         "criterion".to_string(),
         "value".into(),
+        "unit".into(),
         "theta [deg]".into(),
         "angle".into(),
-        "case".into(),
-        "peak g".into(),
-        "crush / available".into(),
-        format!("least margin [{lu}]"),
-        "verdict".into(),
     ];
-    let hr: Vec<&str> = h.iter().map(String::as_str).collect();
-    let mut t = Table::new(
+    h.extend(case_headers(s));
+    h.extend([
+        "peak g CG [g]".to_string(),
+        "crush / available [-]".into(),
+        u.header("least margin", Shown::Length),
+        "verdict".into(),
+    ]);
+    let mut t = Table::with_headers(
         format!(
             "caskdrop design: governing cases, {} ({} tolerance cases x {} angles); VERDICT: {}",
             s.package.name,
@@ -113,26 +247,30 @@ pub fn governing_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
             s.angles.len(),
             if e.verdict.pass { "PASS" } else { "FAIL" }
         ),
-        &hr,
+        h,
     );
     for g in &e.governing {
         let p = &e.points[g.point];
-        let value = match g.criterion {
-            super::study::Criterion::CrushMargin => format!("{} {lu}", f(u.length(g.value), 3)),
-            super::study::Criterion::CrushRatio => f(g.value, 3),
-            _ => format!("{} g", f(g.value, 2)),
+        let (value, unit) = match g.criterion {
+            Criterion::CrushMargin => (q(u, Shown::Length, g.value), u.length_unit()),
+            Criterion::CrushRatio => (q(u, Shown::Ratio, g.value), "-"),
+            _ => (q(u, Shown::Decel, g.value), "g"),
         };
-        t.row(vec![
+        let mut row = vec![
             g.criterion.name().into(),
             value,
-            f(p.theta_deg, 3),
-            p.angle_label.clone(),
-            s.cases[p.case].label.clone(),
-            f(p.peak_g, 2),
-            f(p.crush_ratio, 3),
-            f(u.length(p.min_margin), 3),
-            if p.pass { "pass".into() } else { "FAIL".into() },
+            unit.into(),
+            q(u, Shown::AngleDeg, p.theta_deg),
+            p.angle_label.clone().into(),
+        ];
+        row.extend(case_cells(s, p.case));
+        row.extend([
+            q(u, Shown::Decel, p.peak_g),
+            q(u, Shown::Ratio, p.crush_ratio),
+            q(u, Shown::Length, p.min_margin),
+            point_verdict(p).into(),
         ]);
+        t.row(row);
     }
     if let Some(c) = e.slapdown_critical_deg {
         t.note(format!(
@@ -146,38 +284,72 @@ pub fn governing_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
     t
 }
 
-/// One row per tolerance case: its factors, mass, temperature, zone strengths and its worst
-/// values over the sweep.
+/// Every point that does not pass, one row per point and cause: case, angle, cause, the
+/// values and the model's message.
+pub fn problems_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
+    let mut h = case_headers(s);
+    h.extend([
+        "theta [deg]".to_string(),
+        "cause".into(),
+        "peak g CG [g]".into(),
+        u.header("least margin", Shown::Length),
+        "detail".into(),
+    ]);
+    let mut t = Table::with_headers(
+        format!(
+            "caskdrop design: every problem, one row per drop and cause, {}",
+            s.package.name
+        ),
+        h,
+    );
+    for p in &e.points {
+        for c in causes(p, e.limit_g) {
+            let mut row = case_cells(s, p.case);
+            row.extend([
+                q(u, Shown::AngleDeg, p.theta_deg),
+                c.name().into(),
+                q(u, Shown::Decel, p.peak_g),
+                q(u, Shown::Length, p.min_margin),
+                match c {
+                    Cause::DidNotFinish | Cause::DropFailed => {
+                        p.error.clone().map_or(Cell::Empty, Cell::Text)
+                    }
+                    _ => Cell::Empty,
+                },
+            ]);
+            t.row(row);
+        }
+    }
+    notes(&mut t, s, e);
+    t
+}
+
+/// One row per tolerance case: its factors, mass, zone strengths and its worst values over the
+/// sweep.
 pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
-    let pu = u.pressure_unit();
-    let lu = u.length_unit();
     let zones = super::cases::zone_names(&s.package);
-    let mut h = vec![
-        "case".to_string(),
-        format!("mass [{}]", u.mass_unit()),
-        "T [C]".into(),
-    ];
+    let mut h = case_headers(s);
+    h.push(u.header("mass", Shown::Mass));
     for z in &zones {
-        h.push(format!("p_c {z} [{pu}]"));
+        h.push(u.header(&format!("p_c {z}"), Shown::Pressure));
     }
     h.extend([
-        "max peak g".to_string(),
-        "at theta [deg]".into(),
-        "max crush / available".into(),
-        "at theta [deg]".into(),
-        format!("least margin [{lu}]"),
+        "max peak g CG [g]".to_string(),
+        "theta of max peak g [deg]".into(),
+        "max crush / available [-]".into(),
+        "theta of max crush / available [deg]".into(),
+        u.header("least margin", Shown::Length),
+        "theta of least margin [deg]".into(),
         "bottoming points".into(),
         "verdict".into(),
     ]);
-    let hr: Vec<&str> = h.iter().map(String::as_str).collect();
-    let mut t = Table::new(
+    let mut t = Table::with_headers(
         format!("caskdrop design: tolerance cases, {}", s.package.name),
-        &hr,
+        h,
     );
     for (ci, c) in s.cases.iter().enumerate() {
-        let pts: Vec<&super::study::DesignPoint> =
-            e.points.iter().filter(|p| p.case == ci).collect();
-        let best = |k: &dyn Fn(&super::study::DesignPoint) -> f64| {
+        let pts: Vec<&DesignPoint> = e.points.iter().filter(|p| p.case == ci).collect();
+        let best = |k: &dyn Fn(&DesignPoint) -> f64| {
             pts.iter()
                 .filter(|p| k(p).is_finite())
                 .max_by(|a, b| k(a).total_cmp(&k(b)))
@@ -187,29 +359,34 @@ pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         let r = best(&|p| p.crush_ratio);
         let m = best(&|p| -p.min_margin);
         let p = super::cases::apply_case(&s.package, c).ok();
-        let mut row = vec![
-            c.label.clone(),
-            p.as_ref().map_or("-".into(), |p| f(u.mass(p.mass), 0)),
-            f(celsius(c.temperature), 1),
-        ];
+        let mut row = case_cells(s, ci);
+        row.push(
+            p.as_ref()
+                .map_or(Cell::Empty, |p| q(u, Shown::Mass, p.mass)),
+        );
         for z in 0..zones.len() {
-            row.push(p.as_ref().map_or("-".into(), |p| {
-                f(
-                    u.pressure(p.limiters[0].geometry.zones.zones[z].crush_strength),
-                    1,
+            row.push(p.as_ref().map_or(Cell::Empty, |p| {
+                q(
+                    u,
+                    Shown::Pressure,
+                    p.limiters[0].geometry.zones.zones[z].crush_strength,
                 )
             }));
         }
         let bottoms = pts.iter().filter(|p| p.bottoming).count();
+        let at = |p: Option<&DesignPoint>| q_opt(u, Shown::AngleDeg, p.map(|p| p.theta_deg));
         row.extend([
-            g.map_or("-".into(), |p| f(p.peak_g, 2)),
-            g.map_or("-".into(), |p| f(p.theta_deg, 3)),
-            r.map_or("-".into(), |p| f(p.crush_ratio, 3)),
-            r.map_or("-".into(), |p| f(p.theta_deg, 3)),
-            m.map_or("-".into(), |p| f(u.length(p.min_margin), 3)),
-            bottoms.to_string(),
+            q_opt(u, Shown::Decel, g.map(|p| p.peak_g)),
+            at(g),
+            q_opt(u, Shown::Ratio, r.map(|p| p.crush_ratio)),
+            at(r),
+            q_opt(u, Shown::Length, m.map(|p| p.min_margin)),
+            at(m),
+            bottoms.into(),
             if pts.iter().all(|p| p.pass) {
                 "pass".into()
+            } else if pts.iter().any(|p| !p.finished) {
+                "FAIL (some drops did not finish or failed)".into()
             } else {
                 "FAIL".into()
             },
@@ -217,6 +394,9 @@ pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         t.row(row);
     }
     t.note("crush strengths: p_c = nominal x zone factor x the material's temperature factor; weight: mass and inertia x factor (limiter masses unchanged)");
+    if let Some(n) = coinciding_cases_note(s) {
+        t.note(n);
+    }
     notes(&mut t, s, e);
     t
 }
@@ -224,49 +404,93 @@ pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
 /// Attachment demand at the governing cases against the deck's capacity (objective ii).
 pub fn attachment_table(
     s: &Study,
-    rows: &[(String, Vec<AttachmentDemand>)],
+    e: &Envelope,
+    rows: &[(usize, Vec<AttachmentDemand>)],
     u: UnitSystem,
 ) -> Table {
-    let fu = u.force_unit();
-    let h = [
-        "governing case".to_string(),
-        "limiter".into(),
-        format!("mass [{}]", u.mass_unit()),
-        format!("axial demand [{fu}]"),
-        format!("axial capacity [{fu}]"),
-        format!("axial margin [{fu}]"),
-        format!("transverse demand [{fu}]"),
-        format!("transverse capacity [{fu}]"),
-        format!("transverse margin [{fu}]"),
+    let fh = |n: &str| u.header(n, Shown::Force);
+    let mut h = vec!["governing for".to_string(), "theta [deg]".into()];
+    h.extend(case_headers(s));
+    h.extend([
+        "limiter".to_string(),
+        u.header("limiter mass", Shown::Mass),
+        fh("axial demand"),
+        fh("axial capacity"),
+        fh("axial margin"),
+        fh("transverse demand"),
+        fh("transverse capacity"),
+        fh("transverse margin"),
         "verdict".into(),
-    ];
-    let hr: Vec<&str> = h.iter().map(String::as_str).collect();
-    let mut t = Table::new(
+    ]);
+    let mut t = Table::with_headers(
         format!("caskdrop design: attachment demand, {}", s.package.name),
-        &hr,
+        h,
     );
-    let o = |v: Option<f64>| v.map_or("-".to_string(), |x| f(u.force(x), 1));
-    for (what, ds) in rows {
+    let of = |v: Option<f64>| q_opt(u, Shown::Force, v);
+    for (pi, ds) in rows {
+        let Some(p) = e.points.get(*pi) else {
+            continue;
+        };
+        let what: Vec<&str> = e
+            .governing
+            .iter()
+            .filter(|g| g.point == *pi)
+            .map(|g| g.criterion.name())
+            .collect();
         for d in ds {
-            t.row(vec![
-                what.clone(),
+            let mut row = vec![what.join("; ").into(), q(u, Shown::AngleDeg, p.theta_deg)];
+            row.extend(case_cells(s, p.case));
+            row.extend([
                 d.end.name().into(),
-                f(u.mass(d.mass), 0),
-                f(u.force(d.axial), 1),
-                o(d.capacity.map(|c| c.axial)),
-                o(d.axial_margin),
-                f(u.force(d.transverse), 1),
-                o(d.capacity.map(|c| c.transverse)),
-                o(d.transverse_margin),
+                q(u, Shown::Mass, d.mass),
+                q(u, Shown::Force, d.axial),
+                of(d.capacity.map(|c| c.axial)),
+                of(d.axial_margin),
+                q(u, Shown::Force, d.transverse),
+                of(d.capacity.map(|c| c.transverse)),
+                of(d.transverse_margin),
                 match d.pass() {
                     Some(true) => "pass".into(),
-                    Some(false) => "FAIL: demand over capacity".into(),
+                    Some(false) => "FAIL".into(),
                     None => "no capacity declared".into(),
                 },
             ]);
+            t.row(row);
         }
     }
-    t.note("demand = limiter mass x rigid-body acceleration at its centroid, a_cg + alpha x r - omega^2 r, in the package frame (axial, transverse), peak over the time history (rotation included in slapdown)");
+    t.note("demand = limiter mass x rigid-body acceleration at its centroid, a_cg + alpha x r - omega^2 r, in the package frame (axial, transverse), peak over the time history (rotation included in slapdown); FAIL: demand over capacity in either direction");
+    t.note(DECEL_NOTE.replace("deceleration:", "the drops' deceleration:"));
+    if let Some(n) = inferred_note(&s.package) {
+        t.note(n);
+    }
+    t
+}
+
+/// The verdict, one row per acceptance criterion: PASS, FAIL, not checked or incomplete.
+pub fn verdict_table(s: &Study, v: &DesignVerdict) -> Table {
+    let mut t = Table::new(
+        format!(
+            "caskdrop design: VERDICT {} for {}",
+            if v.pass { "PASS" } else { "FAIL" },
+            s.package.name
+        ),
+        &["criterion", "requirement", "result", "detail"],
+    );
+    for c in &v.checks {
+        t.row(vec![
+            c.name.clone().into(),
+            c.requirement.clone().into(),
+            match c.status {
+                Status::Pass => "PASS",
+                Status::Fail => "FAIL",
+                Status::NotChecked => "not checked",
+                Status::Incomplete => "did not finish",
+            }
+            .into(),
+            c.detail.clone().into(),
+        ]);
+    }
+    t.note(DECEL_NOTE);
     if let Some(n) = inferred_note(&s.package) {
         t.note(n);
     }
@@ -275,7 +499,6 @@ pub fn attachment_table(
 
 /// Monte Carlo distribution and exceedance tables.
 pub fn monte_carlo_tables(s: &Study, r: &McResult, u: UnitSystem) -> Vec<Table> {
-    let lu = u.length_unit();
     let mut d = Table::new(
         format!(
             "caskdrop design: Monte Carlo, {} samples, seed {}, {}",
@@ -284,52 +507,51 @@ pub fn monte_carlo_tables(s: &Study, r: &McResult, u: UnitSystem) -> Vec<Table> 
             s.package.name
         ),
         &[
-            "quantity", "n", "mean", "sd", "min", "p05", "p50", "p95", "p99", "max",
+            "quantity", "unit", "n", "mean", "sd", "min", "p05", "p50", "p95", "p99", "max",
         ],
     );
-    let row = |name: String, st: &Stats, k: &dyn Fn(f64) -> f64, dg: usize| {
+    let row = |name: &str, what: Shown, st: &Stats| {
+        let c = |x: f64| q(u, what, x);
         vec![
-            name,
-            st.n.to_string(),
-            f(k(st.mean), dg),
-            f(k(st.sd), dg),
-            f(k(st.min), dg),
-            f(k(st.p05), dg),
-            f(k(st.p50), dg),
-            f(k(st.p95), dg),
-            f(k(st.p99), dg),
-            f(k(st.max), dg),
+            name.into(),
+            u.unit(what).into(),
+            st.n.into(),
+            c(st.mean),
+            c(st.sd),
+            c(st.min),
+            c(st.p05),
+            c(st.p50),
+            c(st.p95),
+            c(st.p99),
+            c(st.max),
         ]
     };
-    d.row(row("peak g (CG)".into(), &r.peak_g, &|x| x, 2));
-    d.row(row(
-        format!("max crush [{lu}]"),
-        &r.crush,
-        &|x| u.length(x),
-        3,
-    ));
-    d.row(row("crush / available".into(), &r.crush_ratio, &|x| x, 3));
+    d.row(row("peak g (CG)", Shown::Decel, &r.peak_g));
+    d.row(row("max crush", Shown::Length, &r.crush));
+    d.row(row("crush / available", Shown::Ratio, &r.crush_ratio));
     let mc = &s.spec.monte_carlo;
     d.note(format!(
         "distributions: crush factor {:?}; weight factor {:?}; theta [deg] {:?}; ambient temperature",
         mc.crush, mc.weight, mc.theta_deg
     ));
+    d.note(DECEL_NOTE);
     if let Some(n) = inferred_note(&s.package) {
         d.note(n);
     }
     let mut x = Table::new(
         "caskdrop design: Monte Carlo probability of exceeding each limit (Wilson 95 % interval)",
-        &["limit", "count", "n", "p", "95 % lo", "95 % hi"],
+        &["limit", "count", "n", "p [-]", "95 % lo [-]", "95 % hi [-]"],
     );
     for e in &r.exceedance {
         x.row(vec![
-            e.limit.clone(),
-            e.count.to_string(),
-            e.n.to_string(),
-            format!("{:.5}", e.p),
-            format!("{:.5}", e.lo),
-            format!("{:.5}", e.hi),
+            e.limit.clone().into(),
+            e.count.into(),
+            e.n.into(),
+            num(e.p, 5),
+            num(e.lo, 5),
+            num(e.hi, 5),
         ]);
     }
+    x.note(DECEL_NOTE);
     vec![d, x]
 }

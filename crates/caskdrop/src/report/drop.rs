@@ -4,52 +4,57 @@
 //! term on its own.
 
 use super::fd::inferred_note;
-use super::table::{f, Table};
+use super::table::{f, q, Cell, Table};
 use crate::dynamics::{EndReason, ImpactKind, Outcome, Response, Warning};
 use crate::package::Package;
-use crate::units::UnitSystem;
+use crate::units::{Shown, UnitSystem, G0};
 
 /// Summary of one drop.
 pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what: &str) -> Table {
-    let lu = u.length_unit();
-    let mut tab = Table::new(
+    let l = |n: &str| u.header(n, Shown::Length);
+    let mut tab = Table::with_headers(
         format!(
             "caskdrop drop: {} at theta = {theta_deg} deg, scale {}, {what}",
             p.name, p.scale
         ),
-        &[
-            "impact",
-            "limiter",
-            "t contact [ms]",
-            "peak g CG",
-            "peak g top end",
-            "peak g bottom end",
-            &format!("crush [{lu}]"),
-            &format!("ext [{lu}]"),
-            &format!("int [{lu}]"),
-            &format!("available [{lu}]"),
-            &format!("crush margin [{lu}]"),
-            "duration [ms]",
-            "ends by",
-            "g margin",
-            "verdict",
+        vec![
+            "impact".into(),
+            "limiter".into(),
+            "t contact [ms]".into(),
+            "peak g CG [g]".into(),
+            "peak g top end [g]".into(),
+            "peak g bottom end [g]".into(),
+            l("crush"),
+            l("ext"),
+            l("int"),
+            l("available"),
+            l("crush margin"),
+            "duration [ms]".into(),
+            "ends by".into(),
+            "g margin [g]".into(),
+            "g margin [%]".into(),
+            "verdict".into(),
+            "reason".into(),
         ],
     );
     let limit = p.acceptance.peak_g;
     let finished = r.outcome.finished();
     for imp in &r.impacts {
-        let verdict = if let Some(b) = imp.bottoming {
-            format!(
-                "FAIL: BOTTOMS OUT at crush {:.3} {lu} (available {:.3} {lu})",
-                u.length(b.crush),
-                u.length(imp.available_at_max)
+        let (verdict, reason) = if let Some(b) = imp.bottoming {
+            (
+                "FAIL",
+                format!(
+                    "BOTTOMS OUT at crush {} (available {})",
+                    u.show(Shown::Length, b.crush),
+                    u.show(Shown::Length, imp.available_at_max)
+                ),
             )
         } else if imp.peak_g > limit {
-            "FAIL: peak g over the limit".to_string()
+            ("FAIL", "peak g over the limit".to_string())
         } else if !finished {
-            "did not finish".to_string()
+            ("did not finish", String::new())
         } else {
-            "pass".to_string()
+            ("pass", String::new())
         };
         let kind = match (imp.kind, r.impacts.len()) {
             (ImpactKind::Primary, 1) => "single",
@@ -68,20 +73,26 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
         let margin = limit - imp.peak_g;
         tab.row(vec![
             kind.into(),
-            format!("{:?}", imp.limiter).to_lowercase(),
-            f(imp.t_contact * 1e3, 2),
-            f(imp.peak_g, 2),
-            f(imp.peak_g_top_end, 2),
-            f(imp.peak_g_bottom_end, 2),
-            f(u.length(imp.max_crush), 3),
-            f(u.length(imp.max_crush_ext), 3),
-            f(u.length(imp.max_crush_int), 3),
-            f(u.length(imp.available_at_max), 3),
-            f(u.length(imp.crush_margin), 3),
-            f(imp.duration * 1e3, 2),
+            format!("{:?}", imp.limiter).to_lowercase().into(),
+            q(u, Shown::TimeMs, imp.t_contact),
+            q(u, Shown::Decel, imp.peak_g),
+            q(u, Shown::Decel, imp.peak_g_top_end),
+            q(u, Shown::Decel, imp.peak_g_bottom_end),
+            q(u, Shown::Length, imp.max_crush),
+            q(u, Shown::Length, imp.max_crush_ext),
+            q(u, Shown::Length, imp.max_crush_int),
+            q(u, Shown::Length, imp.available_at_max),
+            q(u, Shown::Length, imp.crush_margin),
+            q(u, Shown::TimeMs, imp.duration),
             ends.into(),
-            format!("{:+.2} g ({:+.1} %)", margin, margin / limit * 100.0),
-            verdict,
+            q(u, Shown::Decel, margin),
+            q(u, Shown::Percent, margin / limit * 100.0),
+            verdict.into(),
+            if reason.is_empty() {
+                Cell::Empty
+            } else {
+                reason.into()
+            },
         ]);
     }
     tab.note(match &r.outcome {
@@ -98,22 +109,20 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
     });
     for imp in r.impacts.iter().skip(1) {
         tab.note(format!(
-            "{:?} {:?} impact at first contact: approach velocity {:.3} {}, angular velocity {:.4} rad/s",
+            "{:?} {:?} impact at first contact: approach velocity {}, angular velocity {:.4} rad/s",
             imp.kind,
             imp.limiter,
-            u.velocity(imp.contact_velocity),
-            u.velocity_unit(),
+            u.show(Shown::Velocity, imp.contact_velocity),
             imp.angular_velocity
         ));
     }
     for imp in &r.impacts {
         if let (Some(v), Some(e)) = (imp.rebound_velocity, imp.restitution) {
             tab.note(format!(
-                "{:?} {:?}: rebound velocity {:.3} {} (restitution {:.3})",
+                "{:?} {:?}: rebound velocity {} (restitution {:.3})",
                 imp.kind,
                 imp.limiter,
-                u.velocity(v),
-                u.velocity_unit(),
+                u.show(Shown::Velocity, v),
                 e
             ));
         }
@@ -121,11 +130,9 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
     for w in &r.warnings {
         tab.note(match w {
             Warning::UnloadingStiffened { limiter, deck, used } => format!(
-                "warning: {limiter:?} limiter: the unloading stiffness {:.4e} {} is softer than the curve's tangent at the turn; {:.4e} {} used (lock-up)",
-                u.stiffness(*deck),
-                u.stiffness_unit(),
-                u.stiffness(*used),
-                u.stiffness_unit()
+                "warning: {limiter:?} limiter: the unloading stiffness {} is softer than the curve's tangent at the turn; {} used (lock-up)",
+                u.show(Shown::Stiffness, *deck),
+                u.show(Shown::Stiffness, *used)
             ),
             Warning::HighRestitution {
                 limiter,
@@ -137,7 +144,10 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
         });
     }
     let e = &r.energy;
-    let ue = |j: f64| f(u.energy(j), 1);
+    let ue = |j: f64| match u.precision(Shown::Energy) {
+        crate::units::Precision::Fixed(d) => f(u.energy(j), d),
+        crate::units::Precision::Sci(d) => format!("{:.d$e}", u.energy(j)),
+    };
     tab.note(format!(
         "energy [{}]: initial {} = plastic {} + elastic {} + damping {} + kinetic {} + potential change {} + friction {}{}; residual {} ({:.2e} of the initial)",
         u.energy_unit(),
@@ -161,4 +171,143 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
         tab.note(n);
     }
     tab
+}
+
+/// The time history as CSV, SI units in the header, one row per integration step: time, CG
+/// motion, accelerations, the CG reading, rotation, each limiter's approach and force. A value
+/// the model does not track (the paper model's far limiter) is an empty field, never NaN; a
+/// column with no value at all is left out.
+pub fn history_csv(r: &Response) -> String {
+    let headers = [
+        "t [s]",
+        "x [m]",
+        "y [m]",
+        "vx [m/s]",
+        "vy [m/s]",
+        "ax [g]",
+        "ay [g]",
+        "reading_cg [g]",
+        "phi [rad]",
+        "omega [rad/s]",
+        "alpha [rad/s^2]",
+        "approach_top [m]",
+        "approach_bottom [m]",
+        "force_top [N]",
+        "force_bottom [N]",
+    ];
+    let rows: Vec<[f64; 15]> = r
+        .history
+        .iter()
+        .map(|h| {
+            [
+                h.t,
+                h.x,
+                h.y,
+                h.vx,
+                h.vy,
+                h.ax_g,
+                h.ay_g,
+                h.reading_g,
+                h.phi,
+                h.omega,
+                h.alpha,
+                h.approach[0],
+                h.approach[1],
+                h.force[0],
+                h.force[1],
+            ]
+        })
+        .collect();
+    let keep: Vec<usize> = (0..headers.len())
+        .filter(|&k| rows.iter().any(|row| row[k].is_finite()))
+        .collect();
+    let mut out = String::new();
+    out.push_str(
+        &keep
+            .iter()
+            .map(|&k| headers[k])
+            .collect::<Vec<_>>()
+            .join(","),
+    );
+    out.push('\n');
+    for row in &rows {
+        let cells: Vec<String> = keep
+            .iter()
+            .map(|&k| {
+                let v = row[k];
+                if v.is_finite() {
+                    // -0 is written 0
+                    format!("{:.9e}", if v == 0.0 { 0.0 } else { v })
+                } else {
+                    String::new()
+                }
+            })
+            .collect();
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// Sampling rate of [`accelerogram_csv`] (Hz): 20 kHz, enough for an SAE J211 CFC 1000 filter.
+pub const ACCELEROGRAM_RATE_HZ: f64 = 20_000.0;
+
+/// The predicted accelerometer readings of a drop, uniformly resampled at `rate_hz`, in the
+/// accelerogram format that the test-data import reads ([`crate::testdata::parse_csv`]):
+/// `time [ms]` from first contact, then the reading at the CG, at the top end and at the bottom
+/// end [g] (the specific force: contact force over the weight at the CG, plus the rigid-body
+/// rotation terms at the ends), a `# positions:` comment with the ends' axial positions from the
+/// CG, and 10 ms of free fall (reading 0 g) before first contact. The record ends 20 % of the
+/// event after the last impact's end (not at the end of a run to rest).
+pub fn accelerogram_csv(p: &Package, r: &Response, rate_hz: f64) -> String {
+    let body = crate::pipeline::rigid_body(p);
+    let last = r
+        .impacts
+        .iter()
+        .map(|i| i.t_contact + i.duration)
+        .filter(|t| t.is_finite())
+        .fold(0.0_f64, f64::max);
+    let t_end = r.history.last().map_or(0.0, |h| h.t);
+    let stop = (last * 1.2).max(last + 0.01).min(t_end);
+    let lead = 0.010;
+    let rate = if rate_hz.is_finite() && rate_hz > 0.0 {
+        rate_hz
+    } else {
+        ACCELEROGRAM_RATE_HZ
+    };
+    let chans: Vec<(f64, Vec<(f64, f64)>)> = [0.0, body.top_end_x, body.bottom_end_x]
+        .iter()
+        .map(|&x| (x, crate::testdata::predicted_reading(r, x)))
+        .collect();
+    let n = ((stop + lead) * rate).floor() as usize + 1;
+    let mut out = String::new();
+    out.push_str(&format!(
+        "# caskdrop drop: PREDICTED accelerometer readings (not a measurement) of {} at scale {}, resampled at {rate} Hz\n",
+        p.name, p.scale
+    ));
+    out.push_str(&format!(
+        "# positions: CG=0 m, top_end={:+.4} m, bottom_end={:+.4} m\n",
+        body.top_end_x, body.bottom_end_x
+    ));
+    out.push_str("time [ms],CG [g],top_end [g],bottom_end [g]\n");
+    let series: Vec<(Vec<f64>, Vec<f64>)> = chans
+        .iter()
+        .map(|(_, pts)| pts.iter().copied().unzip())
+        .collect();
+    for i in 0..n {
+        let t = i as f64 / rate - lead;
+        let mut line = format!("{:.4}", t * 1e3);
+        for (ts, a) in &series {
+            let v = if t < 0.0 || ts.is_empty() || t > ts[ts.len() - 1] {
+                0.0
+            } else {
+                crate::testdata::interp(ts, a, t) / G0
+            };
+            let v = if v.is_finite() { v } else { 0.0 };
+            line.push_str(&format!(",{:.4}", if v.abs() < 5e-5 { 0.0 } else { v }));
+        }
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
 }

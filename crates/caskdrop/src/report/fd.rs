@@ -1,10 +1,10 @@
 //! Tables for `caskdrop check` (derived quantities of a package) and `caskdrop fd` (a static
 //! force-crush curve).
 
-use super::table::{f, Table};
+use super::table::{num, q, Table};
 use crate::crush::{CrushCurve, CrushSite};
 use crate::package::{End, Package};
-use crate::units::{UnitSystem, G0, INCH, POUND_MASS};
+use crate::units::{Shown, UnitSystem, G0};
 
 /// The line every output about an inferred-geometry package carries.
 pub fn inferred_note(p: &Package) -> Option<String> {
@@ -23,47 +23,36 @@ pub fn check_tables(p: &Package, source: &str, u: UnitSystem) -> Vec<Table> {
         format!("caskdrop check: {} ({source}), scale {}", p.name, p.scale),
         &["quantity", "value", "unit"],
     );
-    let lu = u.length_unit();
     let k = p.radius_of_gyration();
     let l = p.overall_length();
-    let rows: Vec<(&str, String, String)> = vec![
-        ("package mass M", f(u.mass(p.mass), 0), u.mass_unit().into()),
+    let rows: Vec<(&str, Shown, f64)> = vec![
+        ("package mass M", Shown::Mass, p.mass),
         (
             "transverse inertia about the CG I",
-            format!(
-                "{:.4e}",
-                match u {
-                    UnitSystem::Us => p.inertia / (POUND_MASS * INCH * INCH),
-                    UnitSystem::Si => p.inertia,
-                }
-            ),
-            match u {
-                UnitSystem::Us => "lb in^2".into(),
-                UnitSystem::Si => "kg m^2".into(),
-            },
+            Shown::Inertia,
+            p.inertia,
         ),
-        (
-            "radius of gyration k = sqrt(I/M)",
-            f(u.length(k), 3),
-            lu.into(),
-        ),
-        ("overall length L", f(u.length(l), 3), lu.into()),
-        ("L / k", f(l / k, 4), "-".into()),
-        ("drop height h", f(p.drop_height, 3), "m".into()),
+        ("radius of gyration k = sqrt(I/M)", Shown::Length, k),
+        ("overall length L", Shown::Length, l),
+        ("drop height h", Shown::Height, p.drop_height),
         (
             "impact speed V0 = sqrt(2 g h)",
-            f(u.velocity(p.impact_speed()), 3),
-            u.velocity_unit().into(),
+            Shown::Velocity,
+            p.impact_speed(),
         ),
         (
             "acceptance: peak deceleration limit",
-            f(p.acceptance.peak_g, 1),
-            "g".into(),
+            Shown::Decel,
+            p.acceptance.peak_g,
         ),
     ];
-    for (a, b, c) in rows {
-        t.row(vec![a.into(), b, c]);
+    for (a, what, v) in rows {
+        t.row(vec![a.into(), q(u, what, v), u.unit(what).into()]);
+        if what == Shown::Length && a.starts_with("overall") {
+            t.row(vec!["L / k".into(), num(l / k, 4), "-".into()]);
+        }
     }
+    t.note("deceleration: the contact force over the weight, z F / (M g), at the CG (an accelerometer reading)");
     if let Some(n) = inferred_note(p) {
         t.note(n);
     }
@@ -75,7 +64,7 @@ pub fn check_tables(p: &Package, source: &str, u: UnitSystem) -> Vec<Table> {
             break;
         }
         let c = p.cg_over_corner(end);
-        let mut a = Table::new(
+        let mut a = Table::with_headers(
             format!(
                 "{} limiter: CG-over-corner {:.3} deg (CG over the contact from {:.3} to {:.3} deg); available crush",
                 end.name(),
@@ -83,7 +72,11 @@ pub fn check_tables(p: &Package, source: &str, u: UnitSystem) -> Vec<Table> {
                 c.theta_min.to_degrees(),
                 c.theta_max.to_degrees()
             ),
-            &["theta [deg]", "case", &format!("available crush [{lu}]")],
+            vec![
+                "theta [deg]".into(),
+                "case".into(),
+                u.header("available crush", Shown::Length),
+            ],
         );
         for (th, name) in [
             (0.0, "side"),
@@ -92,9 +85,9 @@ pub fn check_tables(p: &Package, source: &str, u: UnitSystem) -> Vec<Table> {
             (90.0, "end"),
         ] {
             a.row(vec![
-                f(th, 3),
+                q(u, Shown::AngleDeg, th),
                 name.into(),
-                f(u.length(p.available_crush(end, th.to_radians())), 3),
+                q(u, Shown::Length, p.available_crush(end, th.to_radians())),
             ]);
         }
         a.note("available crush: vertical distance from the envelope's lowest point to the backbone's lowest point");
@@ -105,25 +98,23 @@ pub fn check_tables(p: &Package, source: &str, u: UnitSystem) -> Vec<Table> {
 
 /// The F-d curve as a table: every `every`-th point and the last.
 pub fn fd_table(p: &Package, end: End, c: &CrushCurve, u: UnitSystem, every: usize) -> Table {
-    let lu = u.length_unit();
-    let au = u.area_unit();
+    let l = |n: &str| u.header(n, Shown::Length);
     let mut headers: Vec<String> = vec![
-        format!("d [{lu}]"),
-        format!("F [{}]", u.force_unit()),
-        format!("F/Mg [g]"),
-        format!("d_ext [{lu}]"),
-        format!("d_int [{lu}]"),
+        l("d"),
+        u.header("F", Shown::Force),
+        "F/Mg [g]".into(),
+        l("d_ext"),
+        l("d_int"),
         "crushing".into(),
     ];
     for z in &c.zone_names {
-        headers.push(format!("A_ext {z} [{au}]"));
+        headers.push(u.header(&format!("A_ext {z}"), Shown::Area));
     }
     for z in &c.zone_names {
-        headers.push(format!("A_int {z} [{au}]"));
+        headers.push(u.header(&format!("A_int {z}"), Shown::Area));
     }
-    headers.push(format!("energy [{}]", u.energy_unit()));
-    let h: Vec<&str> = headers.iter().map(String::as_str).collect();
-    let mut t = Table::new(
+    headers.push(u.header("energy", Shown::Energy));
+    let mut t = Table::with_headers(
         format!(
             "static F-d curve, {} limiter, theta = {:.3} deg, scale {} ({})",
             end.name(),
@@ -131,40 +122,40 @@ pub fn fd_table(p: &Package, end: End, c: &CrushCurve, u: UnitSystem, every: usi
             p.scale,
             p.name
         ),
-        &h,
+        headers,
     );
     let n = c.d.len();
     let weight = p.mass * G0;
     for k in (0..n).filter(|k| k % every.max(1) == 0 || *k == n - 1) {
         let mut row = vec![
-            f(u.length(c.d[k]), 3),
-            f(u.force(c.force[k]), 1),
-            f(c.force[k] / weight, 2),
-            f(u.length(c.d_ext[k]), 3),
-            f(u.length(c.d_int[k]), 3),
+            q(u, Shown::Length, c.d[k]),
+            q(u, Shown::Force, c.force[k]),
+            q(u, Shown::Decel, c.force[k] / weight),
+            q(u, Shown::Length, c.d_ext[k]),
+            q(u, Shown::Length, c.d_int[k]),
             match c.site[k] {
                 CrushSite::External => "external".into(),
                 CrushSite::Internal => "internal".into(),
             },
         ];
         for a in &c.area_ext {
-            row.push(f(u.area(a[k]), 2));
+            row.push(q(u, Shown::Area, a[k]));
         }
         for a in &c.area_int {
-            row.push(f(u.area(a[k]), 2));
+            row.push(q(u, Shown::Area, a[k]));
         }
-        row.push(f(u.energy(c.energy[k]), 1));
+        row.push(q(u, Shown::Energy, c.energy[k]));
         t.row(row);
     }
     t.note(format!(
-        "available crush {:.3} {lu}: the curve ends there; a crush that reaches it BOTTOMS OUT (the backbone/overpack meets the target)",
-        u.length(c.available)
+        "available crush {}: the curve ends there; a crush that reaches it BOTTOMS OUT (the backbone/overpack meets the target)",
+        u.show(Shown::Length, c.available)
     ));
     t.note(format!(
-        "lock-up (strain eps_L) reached at total crush {:.3} {lu}; strain eps = d / available crush at both interfaces",
-        u.length(c.lockup_crush)
+        "lock-up (strain eps_L) reached at total crush {}; strain eps = d / available crush at both interfaces",
+        u.show(Shown::Length, c.lockup_crush)
     ));
-    t.note("F = min(p1 A1, p2 A2) at every increment (paper section 4); A are geometric areas, the force uses off-axis-weighted areas");
+    t.note("F = min(p1 A1, p2 A2) at every increment (paper section 4); A are geometric areas, the force uses off-axis-weighted areas; F/Mg: the static force over the package weight (the deceleration it would give)");
     if let Some(nn) = inferred_note(p) {
         t.note(nn);
     }

@@ -7,7 +7,7 @@
 
 use super::fd::inferred_note;
 use super::plots;
-use super::table::{f, Table};
+use super::table::{num, q, trim, Cell, Table};
 use crate::crush::{drop_angle, CrushCurve};
 use crate::design::attachment::AttachmentDemand;
 use crate::design::cases::{apply_case, celsius, nominal_case};
@@ -19,7 +19,7 @@ use crate::design::tables::{
 use crate::material::{DynamicLaw, PressureLaw};
 use crate::package::End;
 use crate::plot::PlotError;
-use crate::units::{UnitSystem, INCH, POUND_MASS};
+use crate::units::{Shown, UnitSystem};
 
 /// Why the report cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -39,7 +39,7 @@ pub struct ReportInput<'a> {
     /// its envelope
     pub envelope: &'a Envelope,
     /// attachment demand at the governing cases
-    pub attachment: &'a [(String, Vec<AttachmentDemand>)],
+    pub attachment: &'a [(usize, Vec<AttachmentDemand>)],
     /// Monte Carlo result, if run
     pub monte_carlo: Option<&'a McResult>,
     /// validation tables (predicted vs measured), when a validation module provides them; None
@@ -53,6 +53,12 @@ pub struct ReportInput<'a> {
     pub version: &'a str,
     /// units of every table and plot
     pub units: UnitSystem,
+    /// the verdict by criterion (attachment included)
+    pub verdict: &'a crate::design::DesignVerdict,
+    /// the run's metadata (version, deck hash, command, model, units, date)
+    pub metadata: &'a super::table::Metadata,
+    /// the deck's text, echoed in the report
+    pub deck_text: &'a str,
 }
 
 /// The built report.
@@ -95,14 +101,19 @@ pub fn table_html(t: &Table, id: &str) -> String {
     for r in &t.rows {
         o.push_str("<tr>");
         for c in r {
-            let cls = if c.contains("FAIL") || c.contains("BOTTOMS") {
+            let text = c.shown();
+            let cls = if text.contains("FAIL") || text.contains("BOTTOMS") {
                 " class=\"fail\""
-            } else if c == "pass" {
+            } else if text == "pass" || text == "PASS" {
                 " class=\"pass\""
-            } else {
+            } else if text == "did not finish" || text == "drop failed" {
+                " class=\"dnf\""
+            } else if c.is_number() {
                 ""
+            } else {
+                " class=\"text\""
             };
-            o.push_str(&format!("<td{cls}>{}</td>", escape(c)));
+            o.push_str(&format!("<td{cls}>{}</td>", escape(&text)));
         }
         o.push_str("</tr>");
     }
@@ -126,186 +137,235 @@ fn figure(name: &str, caption: &str, svg: &str) -> String {
     )
 }
 
-/// The inputs, echoed with units: package, acceptance, limiters, zones, materials, study.
+/// The inputs, echoed with units: package, acceptance, limiters, zones, materials, study. One
+/// row per input: a number in "value" with its "unit", or a word in "setting".
 pub fn inputs_table(s: &Study, u: UnitSystem) -> Table {
     let p = &s.package;
-    let lu = u.length_unit();
     let mut t = Table::new(
-        format!(
-            "Inputs: {} (units: {})",
-            p.name,
-            match u {
-                UnitSystem::Us => "US customary",
-                UnitSystem::Si => "SI",
-            }
-        ),
-        &["item", "value", "unit"],
+        format!("Inputs: {} (units: {u})", p.name),
+        &["item", "value", "unit", "setting"],
     );
-    let mut row = |a: String, b: String, c: &str| t.row(vec![a, b, c.to_string()]);
-    row("package mass M".into(), f(u.mass(p.mass), 0), u.mass_unit());
-    let (iv, iu) = match u {
-        UnitSystem::Us => (p.inertia / (POUND_MASS * INCH * INCH), "lb in^2"),
-        UnitSystem::Si => (p.inertia, "kg m^2"),
+    let qrow = |t: &mut Table, a: String, what: Shown, v: f64| {
+        t.row(vec![
+            a.into(),
+            q(u, what, v),
+            u.unit(what).into(),
+            Cell::Empty,
+        ])
     };
-    row(
+    let nrow =
+        |t: &mut Table, a: String, v: Cell| t.row(vec![a.into(), v, "-".into(), Cell::Empty]);
+    let trow = |t: &mut Table, a: String, v: String| {
+        t.row(vec![a.into(), Cell::Empty, Cell::Empty, v.into()])
+    };
+    qrow(&mut t, "package mass M".into(), Shown::Mass, p.mass);
+    qrow(
+        &mut t,
         "transverse inertia about the CG I".into(),
-        format!("{iv:.4e}"),
-        iu,
+        Shown::Inertia,
+        p.inertia,
     );
-    row("CG from the datum".into(), f(u.length(p.cg), 3), lu);
-    row("drop height h".into(), f(p.drop_height, 3), "m");
-    row(
+    qrow(&mut t, "CG from the datum".into(), Shown::Length, p.cg);
+    qrow(&mut t, "drop height h".into(), Shown::Height, p.drop_height);
+    qrow(
+        &mut t,
         "impact speed V0 = sqrt(2 g h)".into(),
-        f(u.velocity(p.impact_speed()), 3),
-        u.velocity_unit(),
+        Shown::Velocity,
+        p.impact_speed(),
     );
-    row(
-        "acceptance: peak g limit".into(),
-        f(p.acceptance.peak_g, 1),
-        "g",
+    qrow(
+        &mut t,
+        "acceptance: peak deceleration limit (CG)".into(),
+        Shown::Decel,
+        p.acceptance.peak_g,
     );
-    row(
+    trow(
+        &mut t,
         "acceptance: no overpack contact".into(),
         "crush < available crush".into(),
-        "-",
     );
     for end in [End::Top, End::Bottom] {
         let l = p.limiter(end);
         let n = end.name();
-        row(
-            format!("{n} limiter mass"),
-            f(u.mass(l.mass), 0),
-            u.mass_unit(),
-        );
-        row(
+        qrow(&mut t, format!("{n} limiter mass"), Shown::Mass, l.mass);
+        qrow(
+            &mut t,
             format!("{n} limiter centroid s"),
-            f(u.length(l.centroid_s), 3),
-            lu,
+            Shown::Length,
+            l.centroid_s,
         );
-        row(
+        qrow(
+            &mut t,
             format!("{n} limiter unloading stiffness"),
-            format!("{:.4e}", l.unloading_stiffness),
-            "N/m",
+            Shown::Stiffness,
+            l.unloading_stiffness,
         );
         match l.attachment {
             Some(a) => {
-                row(
+                qrow(
+                    &mut t,
                     format!("{n} attachment axial capacity"),
-                    f(u.force(a.axial), 1),
-                    u.force_unit(),
+                    Shown::Force,
+                    a.axial,
                 );
-                row(
+                qrow(
+                    &mut t,
                     format!("{n} attachment transverse capacity"),
-                    f(u.force(a.transverse), 1),
-                    u.force_unit(),
+                    Shown::Force,
+                    a.transverse,
                 );
             }
-            None => row(
+            None => trow(
+                &mut t,
                 format!("{n} attachment capacity"),
                 "not declared".into(),
-                "-",
             ),
         }
         for z in &l.geometry.zones.zones {
-            row(
+            qrow(
+                &mut t,
                 format!(
-                    "{n} zone {} ({:?} cells, material {})",
+                    "{n} zone {} crush strength ({:?} cells, material {})",
                     z.name,
                     z.cells,
                     p.materials.get(z.material).map_or("?", |m| m.name.as_str())
                 ),
-                f(u.pressure(z.crush_strength), 1),
-                u.pressure_unit(),
+                Shown::Pressure,
+                z.crush_strength,
             );
         }
     }
     for m in &p.materials {
-        let law = match &m.law {
+        let mn = &m.name;
+        match &m.law {
             PressureLaw::Analytic {
                 elastic_strain,
                 lockup_strain,
                 lockup_stiffness,
-            } => format!(
-                "analytic: eps_e {elastic_strain}, eps_L {lockup_strain}, k {lockup_stiffness}"
+            } => {
+                trow(
+                    &mut t,
+                    format!("material {mn} pressure law"),
+                    "analytic".into(),
+                );
+                nrow(
+                    &mut t,
+                    format!("material {mn} elastic strain eps_e"),
+                    num(*elastic_strain, 4),
+                );
+                nrow(
+                    &mut t,
+                    format!("material {mn} lock-up strain eps_L"),
+                    num(*lockup_strain, 4),
+                );
+                nrow(
+                    &mut t,
+                    format!("material {mn} lock-up stiffness k"),
+                    trim(*lockup_stiffness, 4),
+                );
+            }
+            PressureLaw::Table { strain, .. } => trow(
+                &mut t,
+                format!("material {mn} pressure law"),
+                format!("coupon table, {} points", strain.len()),
             ),
-            PressureLaw::Table { strain, .. } => format!("coupon table, {} points", strain.len()),
-        };
-        row(format!("material {} pressure law", m.name), law, "-");
-        row(
-            format!("material {} transverse ratio", m.name),
-            f(m.transverse_ratio, 3),
-            "-",
+        }
+        nrow(
+            &mut t,
+            format!("material {mn} transverse ratio"),
+            num(m.transverse_ratio, 3),
         );
-        let dynamic = match &m.dynamic {
-            DynamicLaw::Constant(a) => format!("z = {a}"),
-            DynamicLaw::Linear { a, b } => format!("z = {a} + {b} v [v in m/s]"),
-            DynamicLaw::Table(rows) => format!("table, {} points", rows.len()),
-        };
-        row(
-            format!("material {} dynamic multiplier", m.name),
-            dynamic,
-            "-",
-        );
-        let temps: Vec<String> = m
-            .temperature_factor
-            .iter()
-            .map(|(t, k)| format!("{:.0} C: {k}", celsius(*t)))
-            .collect();
-        row(
-            format!("material {} temperature factor", m.name),
-            if temps.is_empty() {
-                "1 at every temperature".into()
-            } else {
-                temps.join("; ")
-            },
-            "-",
-        );
+        match &m.dynamic {
+            DynamicLaw::Constant(a) => nrow(
+                &mut t,
+                format!("material {mn} dynamic multiplier z"),
+                trim(*a, 4),
+            ),
+            DynamicLaw::Linear { a, b } => {
+                trow(
+                    &mut t,
+                    format!("material {mn} dynamic multiplier"),
+                    "z = a + b v".into(),
+                );
+                nrow(
+                    &mut t,
+                    format!("material {mn} dynamic multiplier a"),
+                    trim(*a, 4),
+                );
+                t.row(vec![
+                    format!("material {mn} dynamic multiplier b").into(),
+                    trim(*b, 4),
+                    "s/m".into(),
+                    Cell::Empty,
+                ]);
+            }
+            DynamicLaw::Table(rows) => trow(
+                &mut t,
+                format!("material {mn} dynamic multiplier"),
+                format!("table, {} points", rows.len()),
+            ),
+        }
+        if m.temperature_factor.is_empty() {
+            trow(
+                &mut t,
+                format!("material {mn} temperature factor"),
+                "1 at every temperature".into(),
+            );
+        }
+        for (tk, k) in &m.temperature_factor {
+            nrow(
+                &mut t,
+                format!("material {mn} temperature factor at {:.0} C", celsius(*tk)),
+                trim(*k, 4),
+            );
+        }
     }
     let sp = &s.spec;
-    let list = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    row("design: crush factors".into(), list(&sp.crush_factors), "-");
-    for z in &sp.zone_factors {
-        row(
-            format!("design: zone {} factors", z.zone),
-            list(&z.factors),
-            "-",
-        );
+    for f in &sp.crush_factors {
+        nrow(&mut t, "design: crush factor".into(), trim(*f, 4));
     }
-    row(
+    for z in &sp.zone_factors {
+        for f in &z.factors {
+            nrow(
+                &mut t,
+                format!("design: zone {} factor", z.zone),
+                trim(*f, 4),
+            );
+        }
+    }
+    trow(
+        &mut t,
         "design: zones".into(),
         format!("{:?}", sp.coupling).to_lowercase(),
-        "-",
     );
-    row(
-        "design: weight factors".into(),
-        list(&sp.weight_factors),
-        "-",
+    for f in &sp.weight_factors {
+        nrow(&mut t, "design: weight factor".into(), trim(*f, 4));
+    }
+    for tk in &sp.temperatures {
+        qrow(&mut t, "design: temperature".into(), Shown::Celsius, *tk);
+    }
+    qrow(
+        &mut t,
+        "design: ambient temperature".into(),
+        Shown::Celsius,
+        sp.ambient,
     );
-    row(
-        "design: temperatures".into(),
-        sp.temperatures
-            .iter()
-            .map(|t| format!("{:.0}", celsius(*t)))
-            .collect::<Vec<_>>()
-            .join(", "),
-        "C",
+    qrow(
+        &mut t,
+        "design: sweep step".into(),
+        Shown::AngleDeg,
+        s.theta_step_deg,
     );
-    row("design: ambient".into(), f(celsius(sp.ambient), 1), "C");
-    row("design: sweep step".into(), f(s.theta_step_deg, 3), "deg");
-    row(
+    t.row(vec![
         "design: angles per case".into(),
-        s.angles.len().to_string(),
-        "-",
-    );
-    row(
-        "slapdown model".into(),
-        format!("{:?}", s.options.model).to_lowercase(),
-        "-",
+        s.angles.len().into(),
+        "-".into(),
+        Cell::Empty,
+    ]);
+    trow(
+        &mut t,
+        "dynamic model".into(),
+        crate::validation::report::model_text(&s.options.model),
     );
     if let Some(n) = inferred_note(p) {
         t.note(n);
@@ -385,10 +445,19 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
             .map_or("", |(_, s)| s.as_str())
     };
 
+    tables.push((
+        "verdict".into(),
+        crate::design::tables::verdict_table(s, r.verdict),
+    ));
+    tables.push(("cases".into(), crate::design::tables::cases_table(s, u)));
+    tables.push((
+        "problems".into(),
+        crate::design::tables::problems_table(s, e, u),
+    ));
     tables.push(("inputs".into(), inputs_table(s, u)));
     tables.push(("governing".into(), governing_table(s, e, u)));
     tables.push(("tolerance".into(), tolerance_table(s, e, u)));
-    tables.push(("attachment".into(), attachment_table(s, r.attachment, u)));
+    tables.push(("attachment".into(), attachment_table(s, e, r.attachment, u)));
     for (_, curve) in &curves {
         tables.push((
             format!("fd_{:.1}deg", curve.theta.to_degrees()).replace('.', "_"),

@@ -22,7 +22,8 @@ use super::ValidationError;
 use crate::dynamics::Model;
 use crate::package::Package;
 use crate::pipeline::DropOptions;
-use crate::report::table::{f, Table};
+use crate::report::table::{num, Cell, Fmt, Table};
+use crate::units::{UnitSystem, INCH, PSI};
 use serde::Serialize;
 
 /// Weights of the three quantities in the cost.
@@ -703,8 +704,9 @@ impl CalibrationReport {
         Ok(())
     }
 
-    /// Fitted values, units, confidence intervals, bounds.
-    pub fn params_table(&self) -> Table {
+    /// Fitted values, units, confidence intervals, bounds, in unit system `u` (crush strengths
+    /// in psi or MPa).
+    pub fn params_table(&self, u: UnitSystem) -> Table {
         let mut t = Table::new(
             format!(
                 "caskdrop calibrate: {} parameters fitted to cases {} (weights decel {}, crush {}, duration {})",
@@ -714,48 +716,62 @@ impl CalibrationReport {
                 self.weights.crush,
                 self.weights.duration
             ),
-            &["parameter", "unit", "start", "fitted", "95 % CI (linearised)", "bounds", "note"],
+            &[
+                "parameter",
+                "unit",
+                "start",
+                "fitted",
+                "95 % CI lo",
+                "95 % CI hi",
+                "lower bound",
+                "upper bound",
+                "note",
+            ],
         );
-        let g = |x: f64| {
+        // the value (in the parameter's display unit) in the unit system's unit
+        let conv = |unit: &str| -> (String, f64) {
+            match (unit, u) {
+                ("psi", UnitSystem::Si) => ("MPa".into(), PSI / 1e6),
+                _ => (unit.to_string(), 1.0),
+            }
+        };
+        let g = |x: f64| -> Cell {
             if x.abs() >= 1e6 || (x != 0.0 && x.abs() < 1e-4) {
-                format!("{x:.3e}")
-            } else if x.abs() >= 100.0 {
-                f(x, 1)
+                Cell::Num(x, Fmt::Sci(3))
             } else {
-                format!("{x:.5}")
+                Cell::Num(x, Fmt::Sig(5))
             }
         };
         for q in &self.params {
+            let (unit, k) = conv(&q.unit);
             t.row(vec![
-                q.name.clone(),
-                q.unit.clone(),
-                g(q.initial),
-                g(q.value),
-                q.ci95
-                    .map_or("-".into(), |(a, b)| format!("{} .. {}", g(a), g(b))),
-                format!("{} .. {}", g(q.bounds.0), g(q.bounds.1)),
-                q.at_bound
-                    .map_or(String::new(), |s| format!("AT {} BOUND", s.to_uppercase())),
+                q.name.clone().into(),
+                unit.into(),
+                g(q.initial * k),
+                g(q.value * k),
+                q.ci95.map_or(Cell::Empty, |(a, _)| g(a * k)),
+                q.ci95.map_or(Cell::Empty, |(_, b)| g(b * k)),
+                g(q.bounds.0 * k),
+                g(q.bounds.1 * k),
+                q.at_bound.map_or(Cell::Empty, |s| {
+                    format!("AT {} BOUND", s.to_uppercase()).into()
+                }),
             ]);
         }
         for (fo, le, r) in &self.ties {
-            let v = self
-                .values
-                .iter()
-                .find(|(p, _)| &p.name == fo)
-                .map_or(f64::NAN, |(p, v)| p.display(*v));
+            let found = self.values.iter().find(|(p, _)| &p.name == fo);
+            let (unit, k) = conv(found.map_or("", |(p, _)| p.unit().0));
+            let v = found.map_or(f64::NAN, |(p, v)| p.display(*v));
             t.row(vec![
-                fo.clone(),
-                self.values
-                    .iter()
-                    .find(|(p, _)| &p.name == fo)
-                    .map_or("", |(p, _)| p.unit().0)
-                    .into(),
-                "-".into(),
-                g(v),
-                "-".into(),
-                "-".into(),
-                format!("tied: {fo} = {r:.4} x {le}"),
+                fo.clone().into(),
+                unit.into(),
+                Cell::Empty,
+                g(v * k),
+                Cell::Empty,
+                Cell::Empty,
+                Cell::Empty,
+                Cell::Empty,
+                format!("tied: {fo} = {r:.4} x {le}").into(),
             ]);
         }
         let s = &self.solver;
@@ -784,27 +800,38 @@ impl CalibrationReport {
         t
     }
 
-    /// Residuals per case and quantity.
-    pub fn residuals_table(&self) -> Table {
+    /// Residuals per case and quantity, in unit system `u`.
+    pub fn residuals_table(&self, u: UnitSystem) -> Table {
         let mut t = Table::new(
             "residuals at the solution (full size)",
             &[
                 "case",
                 "quantity",
+                "unit",
                 "predicted",
                 "measured",
                 "error [%]",
-                "weight",
+                "weight [-]",
             ],
         );
         for r in &self.residuals {
+            let (unit, k, d) = match r.quantity {
+                Quantity::Crush => (
+                    u.length_unit(),
+                    u.length(INCH),
+                    if u == UnitSystem::Us { 2 } else { 1 },
+                ),
+                Quantity::Decel => ("g", 1.0, 2),
+                Quantity::Duration => ("ms", 1.0, 2),
+            };
             t.row(vec![
-                r.id.clone(),
-                r.quantity.label().into(),
-                f(r.predicted, 2),
-                f(r.measured, 2),
-                format!("{:+.2}", r.error_percent),
-                f(r.weight, 3),
+                r.id.clone().into(),
+                r.quantity.key().into(),
+                unit.into(),
+                num(r.predicted * k, d),
+                num(r.measured * k, d),
+                num(r.error_percent, 2),
+                num(r.weight, 3),
             ]);
         }
         t
@@ -820,14 +847,8 @@ impl CalibrationReport {
             &hr,
         );
         for (id, q, e) in &self.sensitivity.rows {
-            let mut row = vec![id.clone(), q.label().into()];
-            row.extend(e.iter().map(|x| {
-                if x.is_finite() {
-                    format!("{x:+.3}")
-                } else {
-                    "-".into()
-                }
-            }));
+            let mut row: Vec<Cell> = vec![id.clone().into(), q.key().into()];
+            row.extend(e.iter().map(|x| num(*x, 3)));
             t.row(row);
         }
         t.note("1 % more of the parameter changes the prediction by (value) %; a case no parameter moves cannot be fitted by them");

@@ -14,7 +14,8 @@ use crate::dynamics::Model;
 use crate::package::Package;
 use crate::pipeline::DropOptions;
 use crate::report::fd::inferred_note;
-use crate::report::table::{f, Table};
+use crate::report::table::{f, num, q, Cell, Fmt, Table};
+use crate::units::{Shown, UnitSystem, INCH};
 use serde::Serialize;
 
 /// Relative error in percent, e = (predicted - measured) / measured x 100.
@@ -230,20 +231,22 @@ pub struct ValidationReport {
     pub summary: Vec<ErrorSummary>,
 }
 
-fn joined(v: &[f64], digits: usize, sign: bool) -> String {
-    if v.is_empty() {
-        return "-".into();
+/// A Table 1 value (in, g or ms, as the tests file holds it) as a cell in unit system `u`.
+fn value_cell(qn: Quantity, x: f64, u: UnitSystem) -> Cell {
+    match qn {
+        Quantity::Crush => q(u, Shown::Length, x * INCH),
+        Quantity::Decel => num(x, 1),
+        Quantity::Duration => num(x, 1),
     }
-    v.iter()
-        .map(|x| {
-            if sign && x.is_finite() {
-                format!("{x:+.digits$}")
-            } else {
-                f(*x, digits)
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(" / ")
+}
+
+/// The unit of a Table 1 quantity in unit system `u`.
+fn value_unit(qn: Quantity, u: UnitSystem) -> &'static str {
+    match qn {
+        Quantity::Crush => u.length_unit(),
+        Quantity::Decel => "g",
+        Quantity::Duration => "ms",
+    }
 }
 
 impl ValidationReport {
@@ -273,29 +276,37 @@ impl ValidationReport {
         }
     }
 
-    /// Table 1 side by side: per case and quantity, caskdrop, the paper, measured, both errors
-    /// and a flag (bottoming, failed run). Notes: the summary, the source, "geometry inferred".
-    pub fn table(&self) -> Table {
-        self.table_titled(&format!(
-            "caskdrop validate: {} against Table 1, {}, deceleration (contact force over weight) at the {}, test article at scale {} (9 m drop) scaled to full size",
-            self.package,
-            model_text(&self.model),
-            match self.accel_at {
-                AccelAt::Cg => "CG",
-                AccelAt::ImpactEnd => "impact end",
-            },
-            self.scale
-        ))
+    /// Table 1 side by side, in unit system `u`: per case, quantity and measured reading,
+    /// caskdrop, the paper, measured, both errors and a flag (bottoming, failed run). A quantity
+    /// measured twice (B's duration) has a row per reading. Notes: the summary, the source,
+    /// "geometry inferred".
+    pub fn table(&self, u: UnitSystem) -> Table {
+        self.table_titled(
+            &format!(
+                "caskdrop validate: {} against Table 1, {}, deceleration (contact force over weight) at the {}, test article at scale {} (9 m drop) scaled to full size",
+                self.package,
+                model_text(&self.model),
+                match self.accel_at {
+                    AccelAt::Cg => "CG",
+                    AccelAt::ImpactEnd => "impact end",
+                },
+                self.scale
+            ),
+            u,
+        )
     }
 
     /// [`ValidationReport::table`] with another title.
-    pub fn table_titled(&self, title: &str) -> Table {
+    pub fn table_titled(&self, title: &str, u: UnitSystem) -> Table {
         let mut t = Table::new(
             title,
             &[
                 "case",
+                "test",
                 "theta [deg]",
                 "quantity",
+                "unit",
+                "reading",
                 "caskdrop",
                 "paper",
                 "measured",
@@ -309,48 +320,62 @@ impl ValidationReport {
                 (_, Some(e)) => format!("RUN FAILED: {e}"),
                 (Some(p), None) => match p.bottoming_in {
                     Some(d) => format!(
-                        "BOTTOMS OUT at {d:.2} in (available {:.2} in)",
-                        p.available_in
+                        "BOTTOMS OUT at {} (available {})",
+                        u.show(Shown::Length, d * INCH),
+                        u.show(Shown::Length, p.available_in * INCH)
                     ),
                     None => String::new(),
                 },
                 (None, None) => String::new(),
             };
-            for q in Quantity::ALL {
-                let label = if q == Quantity::Crush && c.external_crush {
-                    "external crush [in]"
-                } else {
-                    q.label()
+            for qn in Quantity::ALL {
+                let name = match qn {
+                    Quantity::Crush if c.external_crush => "external crush",
+                    Quantity::Crush => "crush",
+                    Quantity::Decel => "deceleration",
+                    Quantity::Duration => "duration",
                 };
-                let digits = if q == Quantity::Crush { 2 } else { 1 };
-                t.row(vec![
-                    format!("{} {}", c.id, c.kind.describe()),
-                    f(c.theta_deg, 1),
-                    label.into(),
-                    c.caskdrop
-                        .as_ref()
-                        .map_or("-".into(), |p| f(q.of(p), digits)),
-                    c.paper
-                        .as_ref()
-                        .map_or("-".into(), |p| f(q.of_paper(p), digits)),
-                    joined(&q.readings(&c.measured), digits, false),
-                    joined(&c.caskdrop_errors(q), 1, true),
-                    joined(&c.paper_errors(q), 1, true),
-                    flag.clone(),
-                ]);
+                let readings = qn.readings(&c.measured);
+                let ours = c.caskdrop_errors(qn);
+                let papers = c.paper_errors(qn);
+                for (k, m) in readings.iter().enumerate() {
+                    t.row(vec![
+                        c.id.clone().into(),
+                        c.kind.describe().into(),
+                        num(c.theta_deg, 1),
+                        name.into(),
+                        value_unit(qn, u).into(),
+                        (k + 1).into(),
+                        c.caskdrop
+                            .as_ref()
+                            .map_or(Cell::Empty, |p| value_cell(qn, qn.of(p), u)),
+                        c.paper
+                            .as_ref()
+                            .map_or(Cell::Empty, |p| value_cell(qn, qn.of_paper(p), u)),
+                        value_cell(qn, *m, u),
+                        ours.get(k).map_or(Cell::Empty, |e| num(*e, 1)),
+                        papers.get(k).map_or(Cell::Empty, |e| num(*e, 1)),
+                        if flag.is_empty() {
+                            Cell::Empty
+                        } else {
+                            flag.clone().into()
+                        },
+                    ]);
+                }
             }
         }
         for s in &self.summary {
             t.note(format!(
                 "mean |error| {}: caskdrop {} % ({} cases), paper {} % ({} cases)",
-                s.quantity.label(),
+                s.quantity.key(),
                 f(s.caskdrop_mae, 1),
                 s.caskdrop_cases,
                 f(s.paper_mae, 1),
                 s.paper_cases
             ));
         }
-        t.note("two readings (B duration 61/45.2 ms): the error against each; each weighs half in the mean");
+        t.note("a quantity measured twice (B's duration, 61 and 45.2 ms) has a row per reading with the error against each; each weighs half in the mean");
+        t.note("deceleration: the contact force over the weight, z F / (M g) (an accelerometer reading)");
         t.note(format!("measured and paper columns: {}", self.source));
         if let Some(n) = &self.inferred {
             t.note(n.clone());
@@ -362,13 +387,21 @@ impl ValidationReport {
     pub fn summary_table(&self) -> Table {
         let mut t = Table::new(
             "mean absolute error over the cases",
-            &["quantity", "caskdrop [%]", "paper [%]"],
+            &[
+                "quantity",
+                "caskdrop [%]",
+                "caskdrop cases",
+                "paper [%]",
+                "paper cases",
+            ],
         );
         for s in &self.summary {
             t.row(vec![
-                s.quantity.label().into(),
-                f(s.caskdrop_mae, 1),
-                f(s.paper_mae, 1),
+                s.quantity.key().into(),
+                num(s.caskdrop_mae, 1),
+                s.caskdrop_cases.into(),
+                num(s.paper_mae, 1),
+                s.paper_cases.into(),
             ]);
         }
         t
@@ -482,6 +515,17 @@ pub fn similitude_at(
     o: &DropOptions,
     at: AccelAt,
 ) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
+    similitude_units(full, tests, o, at, UnitSystem::Us)
+}
+
+/// [`similitude_at`], the table in unit system `u`.
+pub fn similitude_units(
+    full: &Package,
+    tests: &TestsFile,
+    o: &DropOptions,
+    at: AccelAt,
+    u: UnitSystem,
+) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
     let model = o.model;
     let cases = plan_cases(full, tests, &TABLE1_IDS)?;
     let s = tests.test_scale();
@@ -500,10 +544,13 @@ pub fn similitude_at(
         ),
         &[
             "case",
+            "test",
             "quantity",
+            "unit",
             "full scale",
-            &format!("scale {s} scaled up"),
+            "scale s scaled up",
             "difference [%]",
+            "note",
         ],
     );
     for ((c, r), fl) in cases.iter().zip(&rep).zip(&fs) {
@@ -514,13 +561,30 @@ pub fn similitude_at(
                 (Some(a), Some(b)) => Some(percent_error(b, a)),
                 _ => None,
             };
-            let digits = if q == Quantity::Crush { 3 } else { 2 };
+            let cell = |v: Option<f64>| match (q, v) {
+                (Quantity::Crush, Some(x)) => crate::report::table::Cell::Num(
+                    u.length(x * INCH),
+                    Fmt::Fixed(match u {
+                        UnitSystem::Us => 3,
+                        UnitSystem::Si => 2,
+                    }),
+                ),
+                (_, Some(x)) => num(x, 2),
+                (_, None) => Cell::Empty,
+            };
             t.row(vec![
-                format!("{} {}", c.test.id, c.kind.describe()),
-                q.label().into(),
-                a.map_or("RUN FAILED".into(), |x| f(x, digits)),
-                b.map_or("RUN FAILED".into(), |x| f(x, digits)),
-                d.map_or("-".into(), |x| format!("{x:+.2}")),
+                c.test.id.clone().into(),
+                c.kind.describe().into(),
+                q.key().into(),
+                value_unit(q, u).into(),
+                cell(a),
+                cell(b),
+                d.map_or(Cell::Empty, |x| num(x, 2)),
+                if a.is_none() || b.is_none() {
+                    "RUN FAILED".into()
+                } else {
+                    Cell::Empty
+                },
             ]);
             rows.push(SimilitudeRow {
                 id: c.test.id.clone(),
@@ -531,6 +595,7 @@ pub fn similitude_at(
             });
         }
     }
+    t.note(format!("scale s = {s}"));
     t.note(format!("replica scaling: a x {s}, crush / {s}, duration / {s}; exact without gravity, so the difference is gravity's effect (the replica's 1 g is {s} g at full size)"));
     if let Some(n) = inferred_note(full) {
         t.note(n);
