@@ -8,11 +8,11 @@ use crate::output::{self, status, FileOut, Plan};
 use crate::{args, Outcome};
 use anyhow::Result;
 use caskdrop::plot::{LinePlot, Series};
+use caskdrop::report::table::{num, q, Cell, Table};
 use caskdrop::testdata::{
     analyze, read_csv, AccelReport, Accelerogram, AnalysisOptions, FilterSpec, ImportOptions,
-    PulseMetrics,
 };
-use caskdrop::units::{UnitSystem, G0};
+use caskdrop::units::{Shown, UnitSystem, G0};
 
 /// Largest number of points drawn per series (min/max per bucket keeps the peaks).
 const PLOT_POINTS: usize = 4000;
@@ -85,7 +85,6 @@ pub struct AccelArgs {
 
 /// Run `caskdrop accel`.
 pub fn run(args: &AccelArgs, u: UnitSystem) -> Result<Outcome> {
-    let _ = u;
     let text = Plan::default()
         .input("record", Some(&args.record.file))
         .file("--json", args.json.as_ref())
@@ -104,7 +103,7 @@ pub fn run(args: &AccelArgs, u: UnitSystem) -> Result<Outcome> {
     if let Some(o) = &args.svg {
         o.write(svg(&report, &filtered, limit)?.as_bytes())?;
     }
-    write!(text, "{}", table(&report, limit))?;
+    write!(text, "{}", table(&report, limit, u))?;
     for (what, o) in [("JSON", &args.json), ("SVG", &args.svg)] {
         if let Some(FileOut::File(p)) = o {
             status(&format!("{what} written to {}", p.display()));
@@ -113,43 +112,64 @@ pub fn run(args: &AccelArgs, u: UnitSystem) -> Result<Outcome> {
     Ok(Outcome::Done)
 }
 
-fn row(name: &str, pos: Option<f64>, m: &PulseMetrics, limit: Option<f64>) -> String {
-    let flag = match limit {
-        Some(l) if m.peak > l => "  > LIMIT",
-        _ => "",
-    };
-    format!(
-        "  {:<12} {:>9} {:>10.2} {:>10.2} {:>10.2} {:>10.2} {:>9.3} {:>10.1}{flag}\n",
-        name,
-        pos.map_or("-".into(), |x| format!("{x:.3}")),
-        m.peak / G0,
-        m.time_of_peak * 1e3,
-        m.start * 1e3,
-        m.duration * 1e3,
-        m.delta_v,
-        m.max_crush * 1e3,
-    )
-}
-
-fn metrics_table(r: &AccelReport, full: bool, limit: Option<f64>) -> String {
-    let mut s = String::new();
-    s.push_str(
-        "  channel        pos [m]   peak [g] t_peak[ms]  start[ms] dur. [ms]  dv [m/s] crush [mm]\n",
+/// Pulse metrics per channel (and the CG fit), as tested or at full size, in unit system `u`.
+fn metrics_table(r: &AccelReport, full: bool, limit: Option<f64>, u: UnitSystem) -> Table {
+    let mut t = Table::with_headers(
+        if full {
+            format!(
+                "Full size (acceleration x s, time / s, crush / s; s = {}):",
+                r.scale
+            )
+        } else {
+            format!("As tested (scale s = {}):", r.scale)
+        },
+        vec![
+            "channel".into(),
+            u.header("pos", Shown::Position),
+            "peak [g]".into(),
+            "t_peak [ms]".into(),
+            "start [ms]".into(),
+            "duration [ms]".into(),
+            u.header("dv", Shown::Velocity),
+            u.header("crush", Shown::Length),
+            "flag".into(),
+        ],
     );
     for c in r.channels.iter().chain(r.cg_fit.iter()) {
         let m = if full { c.full_size } else { c.as_tested };
+        let mut row: Vec<Cell> = vec![
+            c.name.clone().into(),
+            c.position_m
+                .map_or(Cell::Empty, |x| q(u, Shown::Position, x)),
+        ];
         match m {
-            Some(m) => s.push_str(&row(&c.name, c.position_m, &m, limit.filter(|_| full))),
+            Some(m) => {
+                row.extend([
+                    q(u, Shown::Decel, m.peak / G0),
+                    q(u, Shown::TimeMs, m.time_of_peak),
+                    q(u, Shown::TimeMs, m.start),
+                    q(u, Shown::TimeMs, m.duration),
+                    q(u, Shown::Velocity, m.delta_v),
+                    q(u, Shown::Length, m.max_crush),
+                    match limit {
+                        Some(l) if full && m.peak > l => "> LIMIT".into(),
+                        _ => Cell::Empty,
+                    },
+                ]);
+            }
             None => {
-                let _ = writeln!(s, "  {:<12} (no pulse)", c.name);
+                row.extend(std::iter::repeat_n(Cell::Empty, 6));
+                row.push("no pulse".into());
             }
         }
+        t.row(row);
     }
-    s
+    t
 }
 
-/// The printed report: header, metrics as tested and at full size, velocity check, warnings.
-fn table(r: &AccelReport, limit: Option<f64>) -> String {
+/// The printed report: header, metrics as tested and at full size, velocity check, warnings,
+/// in unit system `u`.
+fn table(r: &AccelReport, limit: Option<f64>, u: UnitSystem) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "caskdrop accel: {}", r.source);
     let _ = writeln!(
@@ -174,35 +194,51 @@ fn table(r: &AccelReport, limit: Option<f64>) -> String {
             "not subtracted"
         }
     );
+    let _ = writeln!(
+        s,
+        "  deceleration: the accelerometer reading (specific force) along the package axis, in g"
+    );
     if let (Some(h), Some(v)) = (r.drop_height_m, r.impact_speed_mps) {
         let _ = writeln!(
             s,
-            "  drop height {h:.3} m: impact speed sqrt(2 g h) = {v:.3} m/s"
+            "  drop height {}: impact speed sqrt(2 g h) = {}",
+            u.show(Shown::Height, h),
+            u.show(Shown::Velocity, v)
         );
     }
-    let _ = writeln!(s, "\nAs tested (scale s = {}):", r.scale);
-    s.push_str(&metrics_table(r, false, limit));
-    let _ = writeln!(
-        s,
-        "\nFull size (acceleration x s, time / s, crush / s; s = {}):",
-        r.scale
-    );
-    s.push_str(&metrics_table(r, true, limit));
+    let _ = writeln!(s);
+    s.push_str(&metrics_table(r, false, limit, u).to_text());
+    let _ = writeln!(s);
+    s.push_str(&metrics_table(r, true, limit, u).to_text());
     if let Some(l) = limit {
         let _ = writeln!(s, "  design limit {:.2} g (full size)", l / G0);
     }
     if r.impact_speed_mps.is_some() {
-        s.push_str("\nVelocity check (dv against the impact speed):\n");
-        s.push_str("  channel       v_i [m/s]  dv [m/s]   dv/v_i  rebound [m/s]  restitution\n");
+        let mut v = Table::with_headers(
+            "Velocity check (dv against the impact speed):",
+            vec![
+                "channel".into(),
+                u.header("v_i", Shown::Velocity),
+                u.header("dv", Shown::Velocity),
+                "dv/v_i [-]".into(),
+                u.header("rebound", Shown::Velocity),
+                "restitution [-]".into(),
+            ],
+        );
         for c in r.channels.iter().chain(r.cg_fit.iter()) {
-            if let Some(v) = c.velocity_check {
-                let _ = writeln!(
-                    s,
-                    "  {:<12} {:>10.3} {:>9.3} {:>8.3} {:>14.3} {:>12.3}",
-                    c.name, v.impact_speed, v.delta_v, v.ratio, v.rebound_speed, v.restitution
-                );
+            if let Some(x) = c.velocity_check {
+                v.row(vec![
+                    c.name.clone().into(),
+                    q(u, Shown::Velocity, x.impact_speed),
+                    q(u, Shown::Velocity, x.delta_v),
+                    num(x.ratio, 3),
+                    q(u, Shown::Velocity, x.rebound_speed),
+                    num(x.restitution, 3),
+                ]);
             }
         }
+        let _ = writeln!(s);
+        s.push_str(&v.to_text());
     }
     if let Some(rms) = r.cg_fit_rms_residual {
         let _ = writeln!(

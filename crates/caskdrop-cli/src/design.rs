@@ -226,7 +226,7 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
     let tol = tolerance_table(study, env, u);
     let att = governing_attachment(study, env)?;
     let att_t = attachment_table(study, env, &att, u);
-    let verdict = design_verdict(study, env, &att);
+    let verdict = design_verdict(study, env, &att, u);
     let ver_t = verdict_table(study, &verdict);
     let mc_t = c.mc.as_ref().map(|r| monte_carlo_tables(study, r, u));
     if let Some(dir) = dir {
@@ -295,7 +295,7 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
     let c = compute(&p, &spec, &a.study)?;
     let (study, env) = (&c.study, &c.env);
     let att = governing_attachment(study, env)?;
-    let verdict = design_verdict(study, env, &att);
+    let verdict = design_verdict(study, env, &att, u);
     // Table 1 of the paper against this deck (it needs the deck's geometry to fit the tests'
     // angles; otherwise the report says why it has no validation table)
     let opts = options(&a.study.model)?;

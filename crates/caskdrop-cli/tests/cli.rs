@@ -185,7 +185,7 @@ fn accel_on_a_half_sine() {
         csv.push_str(&format!("{t:.1}, {a:.6}\n"));
     }
     std::fs::write(&path, csv).unwrap();
-    let o = caskdrop(&["accel", path.to_str().unwrap()]);
+    let o = caskdrop(&["--units", "si", "accel", path.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("400 samples at 10000.0 Hz"), "{out}");

@@ -484,7 +484,7 @@ pub fn verdict_table(s: &Study, v: &DesignVerdict) -> Table {
                 Status::Pass => "PASS",
                 Status::Fail => "FAIL",
                 Status::NotChecked => "not checked",
-                Status::Incomplete => "did not finish",
+                Status::Incomplete => "INCOMPLETE (did not finish or failed)",
             }
             .into(),
             c.detail.clone().into(),

@@ -7,6 +7,7 @@
 use super::attachment::AttachmentDemand;
 use super::problems::{short_number, Cause};
 use super::study::{Envelope, Study};
+use crate::units::{Shown, UnitSystem};
 use serde::Serialize;
 
 /// The result of one criterion.
@@ -46,11 +47,12 @@ pub struct DesignVerdict {
 }
 
 /// The verdict of an envelope and its attachment demand (from
-/// [`super::governing_attachment`]).
+/// [`super::governing_attachment`]); the details' numbers in unit system `u`.
 pub fn design_verdict(
     s: &Study,
     e: &Envelope,
     attachment: &[(usize, Vec<AttachmentDemand>)],
+    u: UnitSystem,
 ) -> DesignVerdict {
     let n = e.points.len();
     let group = |c: Cause| e.verdict.problems.iter().filter(move |g| g.cause == c);
@@ -165,7 +167,11 @@ pub fn design_verdict(
                 s.cases.len()
             ),
             (None, Some((i, v))) => {
-                format!("least crush margin {:.1} mm at {}", -v * 1e3, where_(i))
+                format!(
+                    "least crush margin {} at {}",
+                    u.show(Shown::Length, -v),
+                    where_(i)
+                )
             }
             _ => "no drop computed".into(),
         },

@@ -257,13 +257,16 @@ pub const ACCELEROGRAM_RATE_HZ: f64 = 20_000.0;
 /// `time [ms]` from first contact, then the reading at the CG, at the top end and at the bottom
 /// end [g] (the specific force: contact force over the weight at the CG, plus the rigid-body
 /// rotation terms at the ends), a `# positions:` comment with the ends' axial positions from the
-/// CG, and 10 ms of free fall (reading 0 g) before first contact. The record ends 20 % of the
-/// event after the last impact's end (not at the end of a run to rest).
+/// CG, and 10 ms of free fall (reading 0 g) before first contact. The record ends 20 % (at
+/// least 10 ms) after the end of the primary and the secondary impact: the rebounds and the
+/// package resting on the target (1 g) that follow are in the history, not in the record, so
+/// that a pulse analysis measures the impact.
 pub fn accelerogram_csv(p: &Package, r: &Response, rate_hz: f64) -> String {
     let body = crate::pipeline::rigid_body(p);
     let last = r
         .impacts
         .iter()
+        .filter(|i| i.kind != ImpactKind::Later)
         .map(|i| i.t_contact + i.duration)
         .filter(|t| t.is_finite())
         .fold(0.0_f64, f64::max);
@@ -282,8 +285,8 @@ pub fn accelerogram_csv(p: &Package, r: &Response, rate_hz: f64) -> String {
     let n = ((stop + lead) * rate).floor() as usize + 1;
     let mut out = String::new();
     out.push_str(&format!(
-        "# caskdrop drop: PREDICTED accelerometer readings (not a measurement) of {} at scale {}, resampled at {rate} Hz\n",
-        p.name, p.scale
+        "# caskdrop drop: PREDICTED accelerometer readings (not a measurement) of {} at scale {}, resampled at {rate} Hz, to {:.1} ms (the primary and secondary impacts; later rebounds in history.csv)\n",
+        p.name, p.scale, stop * 1e3
     ));
     out.push_str(&format!(
         "# positions: CG=0 m, top_end={:+.4} m, bottom_end={:+.4} m\n",

@@ -394,24 +394,14 @@ impl Table {
     /// Aligned text: numbers right-aligned, text left-aligned.
     pub fn to_text(&self) -> String {
         let ncol = self.headers.len();
-        let shown: Vec<Vec<String>> = self
-            .rows
-            .iter()
-            .map(|r| r.iter().map(Cell::shown).collect())
-            .collect();
         let mut width = vec![0usize; ncol];
         for (i, h) in self.headers.iter().enumerate() {
             width[i] = h.chars().count();
         }
-        for r in &shown {
-            for (i, c) in r.iter().enumerate().take(ncol) {
-                width[i] = width[i].max(c.chars().count());
-            }
-        }
-        // a column is right-aligned when its cells are numbers
+        // a column is right-aligned when its cells are numbers (or it has a unit and no cell)
         let right: Vec<bool> = (0..ncol)
             .map(|i| {
-                let mut any = false;
+                let mut any = split_header(&self.headers[i]).1.is_some();
                 for r in &self.rows {
                     match r.get(i) {
                         Some(c) if c.is_number() => any = true,
@@ -422,6 +412,25 @@ impl Table {
                 any
             })
             .collect();
+        // an empty cell of a number column shows "-"
+        let shown: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .enumerate()
+                    .map(|(i, c)| match c {
+                        Cell::Empty if right.get(i) == Some(&true) => "-".to_string(),
+                        c => c.shown(),
+                    })
+                    .collect()
+            })
+            .collect();
+        for r in &shown {
+            for (i, c) in r.iter().enumerate().take(ncol) {
+                width[i] = width[i].max(c.chars().count());
+            }
+        }
         let mut out = String::new();
         if !self.title.is_empty() {
             out.push_str(&self.title);

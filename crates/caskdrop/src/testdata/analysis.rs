@@ -137,19 +137,15 @@ fn channel_report(
     if let Some(v) = vc {
         if v.ratio < DV_LOW {
             warnings.push(format!(
-                "channel {name}: velocity change {:.3} m/s is {:.1} % of the impact speed {:.3} m/s \
+                "channel {name}: the velocity change is {:.1} % of the impact speed \
                  (pulse or record cut short, sensor drift, or gravity not subtracted when it should be)",
-                v.delta_v,
-                100.0 * v.ratio,
-                v.impact_speed
+                100.0 * v.ratio
             ));
         } else if v.ratio > DV_HIGH {
             warnings.push(format!(
-                "channel {name}: velocity change {:.3} m/s is {:.1} % of the impact speed {:.3} m/s \
+                "channel {name}: the velocity change is {:.1} % of the impact speed \
                  (rebound above 50 %: check sensitivity and units)",
-                v.delta_v,
-                100.0 * v.ratio,
-                v.impact_speed
+                100.0 * v.ratio
             ));
         }
     }
