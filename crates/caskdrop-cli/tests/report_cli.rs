@@ -53,7 +53,23 @@ fn report_writes_a_self_contained_page_and_every_table() {
     assert!(!html.contains("src=\"http") && !html.contains("<link") && !html.contains("<img"));
     assert!(html.contains("Geometry inferred"));
     assert!(html.contains("caskdrop validate"));
-    assert!(html.contains("VERDICT: FAIL"));
+    assert!(html.contains("Verdict: FAIL"));
+    // the reviewer's order: verdict box, then the contents, then the sections; the deck inside
+    let (v, toc) = (
+        html.find("id=\"verdict\"").unwrap(),
+        html.find("id=\"toc\"").unwrap(),
+    );
+    assert!(v < toc && toc < html.find("id=\"package\"").unwrap());
+    assert!(html.contains("(ii) attachment") && html.contains("Assumptions and limitations"));
+    assert!(
+        html.contains("[design]") && html.contains("sha256"),
+        "the deck and its hash"
+    );
+    assert!(
+        html.contains("only 6 distinct packages"),
+        "coinciding cases warned"
+    );
+    assert!(!html.contains("-0.000"));
     for t in [
         "governing",
         "tolerance",
@@ -100,10 +116,37 @@ fn report_writes_a_self_contained_page_and_every_table() {
         let broken = tmp("broken");
         std::fs::create_dir_all(&broken).unwrap();
         let (i, j) = (html.find("<svg").unwrap(), html.find("</svg>").unwrap() + 6);
-        for page in [
+        let pdftotext = Command::new("pdftotext")
+            .arg("-v")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        let mut pages = vec![
             format!("{}<p>no plot</p>{}", &html[..i], &html[j..]),
             html.replace("check();", "check(); undefinedFunction();"),
-        ] {
+            // a data line outside its axes
+            html.replacen(
+                "class=\"series\" data-series=\"0\" points=\"",
+                "class=\"series\" data-series=\"0\" points=\"-400,-300 ",
+                1,
+            ),
+            // the contents pushed below the first screen
+            html.replacen(
+                "<nav id=\"toc\">",
+                &format!("{}<nav id=\"toc\">", "<p>filler</p>".repeat(60)),
+                1,
+            ),
+        ];
+        if pdftotext {
+            // collapsed sections that print closed
+            pages.push(
+                html.replace(
+                    "window.addEventListener('beforeprint'",
+                    "window.addEventListener('nobeforeprint'",
+                )
+                .replacen("@media print{", "@media nothing{", 1),
+            );
+        }
+        for page in pages {
             std::fs::write(broken.join("report.html"), page).unwrap();
             let c = Command::new("bash")
                 .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check-report.sh"))

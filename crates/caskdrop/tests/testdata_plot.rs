@@ -40,7 +40,10 @@ fn svg_has_title_labels_legend_series_and_limit_line() {
     assert!(svg.matches("<polyline").count() + svg.matches("<line").count() >= 3);
     // The limit (60) is above every data point (max 50): the y range must include it.
     let flat = svg.replace('\n', "");
-    assert!(flat.contains(">60.0</text>"), "no 60 tick label");
+    assert!(flat.contains(">60</text>"), "no 60 tick label");
+    // the legend draws each entry in its series' style: the dashed series' sample is dashed
+    let legend = &flat[flat.find("class=\"legend\"").unwrap()..];
+    assert!(legend.contains("stroke-dasharray"), "{legend}");
 }
 
 #[test]

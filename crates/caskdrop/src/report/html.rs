@@ -474,6 +474,9 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
             tables.push((format!("validation_{i}"), t.clone()));
         }
     }
+    let (geo_profiles, geo_zones) = geometry_tables(p, u);
+    tables.push(("geometry_profiles".into(), geo_profiles));
+    tables.push(("geometry_zones".into(), geo_zones));
     let points = points_table(s, e, u);
     let tab = |name: &str| -> String {
         tables
@@ -481,6 +484,9 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
             .find(|(n, _)| n == name)
             .map_or(String::new(), |(n, t)| table_html(t, n))
     };
+    let meta = r.metadata;
+    let model = crate::validation::report::model_text(&s.options.model);
+    let pass = r.verdict.pass;
 
     let mut h = String::new();
     h.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">");
@@ -498,32 +504,117 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
             escape(&n)
         ));
     }
+
+    // the verdict box: criteria, model, what governs each, PASS/FAIL
     h.push_str(&format!(
-        "<p class=\"verdict {}\">VERDICT: {} &mdash; {} drops ({} tolerance cases &times; {} angles{}), acceptance: peak g &le; {:.1} g, no overpack contact.</p>",
-        if e.verdict.pass { "pass" } else { "fail" },
-        if e.verdict.pass { "PASS" } else { "FAIL" },
+        "<section id=\"verdict\" class=\"verdict-box {}\"><h2>Verdict: {}</h2>",
+        if pass { "pass" } else { "fail" },
+        if pass { "PASS" } else { "FAIL" }
+    ));
+    h.push_str(&format!(
+        "<p class=\"context\">{} drops: {} tolerance cases &times; {} angles (0-90 deg by {} deg and the special angles{}); {}; deceleration = contact force over weight at the CG (accelerometer reading); units {}.</p>",
         e.points.len(),
         s.cases.len(),
         s.angles.len(),
-        if e.slapdown_critical_deg.is_some() { " + the slapdown-critical angle" } else { "" },
-        e.limit_g
+        super::plot_number(s.theta_step_deg),
+        if e.slapdown_critical_deg.is_some() { ", with the slapdown-critical angle" } else { "" },
+        escape(&model),
+        u
     ));
-    if !e.verdict.failures.is_empty() {
-        h.push_str("<ul class=\"failures\">");
-        for fl in &e.verdict.failures {
-            h.push_str(&format!("<li>{}</li>", escape(fl)));
-        }
-        h.push_str("</ul>");
+    h.push_str("<table class=\"criteria\"><thead><tr><th>criterion</th><th>requirement</th><th>result</th><th>what governs</th></tr></thead><tbody>");
+    for c in &r.verdict.checks {
+        let (cls, word) = match c.status {
+            crate::design::verdict::Status::Pass => ("pass", "PASS"),
+            crate::design::verdict::Status::Fail => ("fail", "FAIL"),
+            crate::design::verdict::Status::NotChecked => ("dnf", "not checked"),
+            crate::design::verdict::Status::Incomplete => ("fail", "INCOMPLETE"),
+        };
+        h.push_str(&format!(
+            "<tr><td class=\"text\">{}</td><td class=\"text\">{}</td><td class=\"{cls}\">{word}</td><td class=\"text\">{}</td></tr>",
+            escape(&c.name),
+            escape(&c.requirement),
+            escape(&c.detail)
+        ));
+    }
+    h.push_str("</tbody></table>");
+    if let Some(w) = crate::design::tables::coinciding_cases_note(s) {
+        h.push_str(&format!("<p class=\"warning\">{}</p>", escape(&w)));
     }
     h.push_str(&format!(
-        "<p class=\"meta\">caskdrop {} &middot; deck: <code>{}</code> &middot; command: <code>{}</code></p>",
-        escape(r.version),
+        "<p class=\"meta\">{} &middot; caskdrop {} &middot; deck <code>{}</code>, sha256 <code title=\"{}\">{}</code> &middot; <code>{}</code></p>",
+        escape(meta.date_utc.as_deref().unwrap_or("date unknown")),
+        escape(&meta.caskdrop_version),
         escape(r.source),
+        escape(&meta.deck_sha256),
+        escape(super::table::short_hash(&meta.deck_sha256)),
         escape(r.command)
     ));
-    h.push_str("<nav><a href=\"#package\">Package</a> <a href=\"#fd\">F-d curves</a> <a href=\"#envelope\">Envelope</a> <a href=\"#histories\">Time histories</a> <a href=\"#attachment\">Attachment</a> <a href=\"#montecarlo\">Monte Carlo</a> <a href=\"#validation\">Validation</a> <a href=\"#inputs\">Inputs</a></nav>");
+    h.push_str("</section>");
 
-    h.push_str("<section id=\"package\"><h2>1. The package and its limiters</h2>");
+    // table of contents
+    let sections: Vec<(&str, &str)> = vec![
+        ("problems", "Problems, by cause"),
+        ("package", "The package and its limiters"),
+        ("fd", "Static force-crush curves"),
+        ("envelope", "Design envelope"),
+        ("histories", "Time histories of the governing cases"),
+        ("attachment", "Attachment demand"),
+        ("montecarlo", "Monte Carlo"),
+        ("validation", "Validation against Table 1"),
+        ("assumptions", "Assumptions and limitations"),
+        ("inputs", "Inputs"),
+        ("appendix-problems", "Appendix A: every problem"),
+        ("appendix-deck", "Appendix B: the deck"),
+        ("appendix-files", "Appendix C: the files of this report"),
+    ];
+    h.push_str("<nav id=\"toc\"><h2>Contents</h2><ol>");
+    for (id, title) in &sections {
+        h.push_str(&format!("<li><a href=\"#{id}\">{}</a></li>", escape(title)));
+    }
+    h.push_str("</ol></nav>");
+    let head = |n: usize| -> String {
+        let (id, title) = sections[n];
+        let num = if id.starts_with("appendix") {
+            String::new()
+        } else {
+            format!("{}. ", n + 1)
+        };
+        format!("<section id=\"{id}\"><h2>{num}{}</h2>", escape(title))
+    };
+
+    // 1. problems, grouped by cause, once
+    h.push_str(&head(0));
+    if e.verdict.problems.is_empty() {
+        h.push_str("<p>None: every drop passes.</p>");
+    } else {
+        h.push_str("<table class=\"problems\"><thead><tr><th>cause</th><th>drops</th><th>cases</th><th>theta [deg]</th><th>detail</th></tr></thead><tbody>");
+        for g in &e.verdict.problems {
+            let worst = match (g.cause, g.worst) {
+                (crate::design::problems::Cause::OverLimit, Some((v, i))) => format!(
+                    "worst {v:.2} g at {} deg, {}",
+                    super::plot_number(e.points[i].theta_deg),
+                    s.cases[e.points[i].case].label
+                ),
+                _ => g.detail.clone(),
+            };
+            h.push_str(&format!(
+                "<tr><td class=\"fail\">{}</td><td>{} of {}</td><td>{} of {}</td><td class=\"text\">{}</td><td class=\"text\">{}</td></tr>",
+                escape(g.cause.name()),
+                g.points.len(),
+                e.points.len(),
+                g.cases.len(),
+                s.cases.len(),
+                escape(&g.angle_ranges),
+                escape(&worst)
+            ));
+        }
+        h.push_str("</tbody></table>");
+        h.push_str("<p class=\"note\">Each cause once, its angles as ranges; the full list, one row per drop, is <a href=\"#appendix-problems\">Appendix A</a> and <code>problems.csv</code>.</p>");
+    }
+    h.push_str("</section>");
+
+    // 2. package
+    h.push_str(&head(1));
     let rest: Vec<String> = p.limiters[0]
         .geometry
         .zones
@@ -532,20 +623,32 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
         .filter(|z| z.rest)
         .map(|z| format!("zone {} fills the honeycomb no box holds", z.name))
         .collect();
+    h.push_str("<div class=\"side-by-side\"><div>");
     h.push_str(&figure(
         "profile",
         &format!(
-            "Section of the package: overpack, limiter envelopes, rigid backbone (paper section 2: the two internal shells) and honeycomb zone regions (dashed boxes, clipped to the envelope's bounding box){}",
+            "Section of the package (equal scales): overpack, limiter envelopes, rigid backbone (paper section 2: the two internal shells) and honeycomb zone regions (boxes clipped to the envelope's bounding box){}",
             if rest.is_empty() { String::new() } else { format!("; {}", rest.join("; ")) }
         ),
         plot("profile"),
     ));
-    h.push_str("</section>");
+    h.push_str("</div><div class=\"geometry\">");
+    h.push_str(&tab("geometry_zones"));
+    h.push_str(&format!(
+        "<details><summary>Profiles: envelope and backbone points ({} rows)</summary>{}</details>",
+        tables
+            .iter()
+            .find(|(n, _)| n == "geometry_profiles")
+            .map_or(0, |(_, t)| t.rows.len()),
+        tab("geometry_profiles")
+    ));
+    h.push_str("</div></div></section>");
 
-    h.push_str("<section id=\"fd\"><h2>2. Static force-crush curves (paper section 4)</h2>");
+    // 3. F-d
+    h.push_str(&head(2));
     h.push_str(&figure(
         "fd_curves",
-        "F-d curves of the top limiter at the side (0), slapdown (15), CG-over-corner and end (90) angles, nominal crush strengths at ambient temperature",
+        "F-d curves of the top limiter at the side (0), slapdown (15), CG-over-corner and end (90) angles, nominal crush strengths at ambient temperature, to the plateau; past the lock-up crush the force rises steeply (the note under the plot gives its value at the available crush)",
         plot("fd_curves"),
     ));
     for (n, t) in &tables {
@@ -559,10 +662,11 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
     }
     h.push_str("</section>");
 
-    h.push_str("<section id=\"envelope\"><h2>3. Design envelope (paper section 2, step 6)</h2>");
+    // 4. envelope
+    h.push_str(&head(3));
     h.push_str(&figure(
         "peak_g_vs_theta",
-        "Peak rigid-body deceleration against the drop angle over all tolerance cases, with the g limit and the CG-over-corner line",
+        "Peak deceleration (contact force over weight, at the CG) against the drop angle over all tolerance cases, with the g limit, the single-impact boundary and the CG-over-corner line",
         plot("peak_g_vs_theta"),
     ));
     h.push_str(&figure(
@@ -573,27 +677,33 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
     h.push_str(&tab("governing"));
     h.push_str(&tab("tolerance"));
     h.push_str(&format!(
-        "<p>Every point of the envelope ({} drops): <code>points.csv</code>, <code>points.json</code>; all results in SI: <code>envelope.json</code>.</p>",
+        "<details><summary>The tolerance cases ({})</summary>{}</details>",
+        s.cases.len(),
+        tab("cases")
+    ));
+    h.push_str(&format!(
+        "<p>Every point of the envelope ({} drops): <code>points.csv</code>, <code>points.json</code>; all results in SI with the case list: <code>envelope.json</code>.</p>",
         e.points.len()
     ));
     h.push_str("</section>");
 
-    h.push_str("<section id=\"histories\"><h2>4. Deceleration time histories of the governing cases (paper section 6)</h2>");
+    // 5. histories
+    h.push_str(&head(4));
     h.push_str(&figure(
         "histories",
-        "Vertical CG deceleration against time from first contact, one curve per governing case",
+        "Deceleration at the CG (contact force over weight) against time from first contact, one curve per governing case, over the primary and secondary impacts",
         plot("histories"),
     ));
     h.push_str("</section>");
 
-    h.push_str(
-        "<section id=\"attachment\"><h2>5. Attachment demand (paper section 2, objective ii)</h2>",
-    );
+    // 6. attachment
+    h.push_str(&head(5));
     h.push_str(&tab("attachment"));
-    h.push_str("<p class=\"note\">The striking limiter bears on the overpack in compression; the attachment carries the inertial load of a limiter that is pulled away or sheared, so the demand of both limiters is reported.</p>");
+    h.push_str("<p class=\"note\">The striking limiter bears on the overpack in compression; the attachment carries the inertial load of a limiter that is pulled away or sheared, so the demand of both limiters is reported. The verdict's criterion (ii) is this table.</p>");
     h.push_str("</section>");
 
-    h.push_str("<section id=\"montecarlo\"><h2>6. Monte Carlo</h2>");
+    // 7. Monte Carlo
+    h.push_str(&head(6));
     if r.monte_carlo.is_some() {
         h.push_str(&figure(
             "monte_carlo_cdf",
@@ -603,31 +713,74 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
         h.push_str(&tab("monte_carlo"));
         h.push_str(&tab("exceedance"));
     } else {
-        h.push_str("<p>Not run. Add <code>--samples N [--seed S]</code> (distributions from the deck's <code>[design.monte_carlo]</code> table).</p>");
+        h.push_str("<p>Not run (the report's command can add a Monte Carlo study of N drops; distributions from the deck's <code>[design.monte_carlo]</code> table).</p>");
     }
     h.push_str("</section>");
 
-    h.push_str("<section id=\"validation\"><h2>7. Validation against the quarter-scale tests (paper section 5, Table 1)</h2>");
+    // 8. validation
+    h.push_str(&head(7));
     match r.validation {
         Some(v) => {
+            h.push_str("<p class=\"note\">The paper's four quarter-scale 9 m drop tests (section 5, Table 1) run on this deck's replica at the tests' scale and scaled to full size, beside the paper's predictions and the measurements. This checks the model on the deck's own strengths: with the benchmark's uncalibrated starting strengths the errors are large by design.</p>");
             for i in 0..v.len() {
                 h.push_str(&tab(&format!("validation_{i}")));
             }
-            if p.geometry_inferred {
-                h.push_str("<p class=\"inferred\">HI-STAR 100-like benchmark: geometry inferred.</p>");
-            }
         }
-        None => h.push_str("<p>Not included in this report. Run <code>caskdrop validate</code> to compare the model with the paper's Table 1 (deceleration, crush and duration of tests A-D; HI-STAR 100-like benchmark, geometry inferred).</p>"),
+        None => h.push_str("<p>Not included in this report: this deck's geometry does not fit the tests' angles. <code>caskdrop validate</code> compares the model with the paper's Table 1 (deceleration, crush and duration of tests A-D; HI-STAR 100-like benchmark, geometry inferred).</p>"),
     }
     h.push_str("</section>");
 
-    h.push_str("<section id=\"inputs\"><h2>8. Inputs</h2>");
+    // 9. assumptions
+    h.push_str(&head(8));
+    h.push_str(&assumptions_html(s, u));
+    h.push_str("</section>");
+
+    // 10. inputs
+    h.push_str(&head(9));
     h.push_str(&tab("inputs"));
     h.push_str("</section>");
+
+    // appendices
+    h.push_str(&head(10));
     h.push_str(&format!(
-        "<footer>Made by caskdrop {} with <code>{}</code>. Method: Singh, Soler and Bullard, <em>Validation of an Impact Limiter Crush Prediction Model with Test Data: The Case of the HI-STAR 100 Package</em>; see docs/method.md and docs/design.md.</footer>",
+        "<details><summary>Every drop that does not pass, one row per drop and cause ({} rows)</summary>{}</details>",
+        tables
+            .iter()
+            .find(|(n, _)| n == "problems")
+            .map_or(0, |(_, t)| t.rows.len()),
+        tab("problems")
+    ));
+    h.push_str("</section>");
+    h.push_str(&head(11));
+    h.push_str(&format!(
+        "<p>Deck <code>{}</code>, SHA-256 <code>{}</code> (the deck file itself; files it names, such as coupon curves, are not in the hash).</p><details><summary>The deck as read ({} lines)</summary><pre class=\"deck\">{}</pre></details>",
+        escape(r.source),
+        escape(&meta.deck_sha256),
+        r.deck_text.lines().count(),
+        escape(r.deck_text)
+    ));
+    h.push_str("</section>");
+    h.push_str(&head(12));
+    h.push_str("<p>Every table of this page is beside it as CSV (one header line with units, numbers only in numeric columns, a few <code>#</code> comment lines on top) and JSON (metadata, columns with units, rows as arrays):</p><ul class=\"files\">");
+    for (n, t) in tables
+        .iter()
+        .chain(std::iter::once(&("points".to_string(), points.clone())))
+    {
+        h.push_str(&format!(
+            "<li><code>{n}.csv</code>, <code>{n}.json</code>: {}</li>",
+            escape(&t.title)
+        ));
+    }
+    h.push_str("<li><code>envelope.json</code>: every drop in SI with the case list, the verdict and the attachment demand</li>");
+    for (n, _) in &plots_out {
+        h.push_str(&format!("<li><code>{n}.svg</code></li>"));
+    }
+    h.push_str("</ul></section>");
+    h.push_str(&format!(
+        "<footer>Made by caskdrop {} with <code>{}</code> on {}. Method: Singh, Soler and Bullard, <em>Validation of an Impact Limiter Crush Prediction Model with Test Data: The Case of the HI-STAR 100 Package</em>; see docs/method.md and docs/design.md.</footer>",
         escape(r.version),
-        escape(r.command)
+        escape(r.command),
+        escape(meta.date_utc.as_deref().unwrap_or("an unknown date"))
     ));
     h.push_str(CHECK_SCRIPT);
     h.push_str("</body></html>\n");
@@ -639,39 +792,221 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
     })
 }
 
+/// The geometry as the model reads it: (profiles: every vertex of each limiter's envelope and
+/// backbone parts; zones: each zone's regions, cells, material and crush strength).
+pub fn geometry_tables(p: &crate::package::Package, u: UnitSystem) -> (Table, Table) {
+    let l = |n: &str| u.header(n, Shown::Length);
+    let mut prof = Table::with_headers(
+        format!("Geometry: limiter profiles of {} (s along the axis from the limiter's datum, r radius)", p.name),
+        vec!["limiter".into(), "part".into(), "point".into(), l("s"), l("r")],
+    );
+    let mut zones = Table::with_headers(
+        format!("Geometry: honeycomb zones of {}", p.name),
+        vec![
+            "limiter".into(),
+            "zone".into(),
+            "region".into(),
+            l("s min"),
+            l("s max"),
+            l("r min"),
+            l("r max"),
+            "cells".into(),
+            "material".into(),
+            u.header("p_c", Shown::Pressure),
+        ],
+    );
+    let same = p.limiters[0].geometry == p.limiters[1].geometry;
+    for end in [End::Top, End::Bottom] {
+        if same && end == End::Bottom {
+            prof.note("the bottom limiter is the same as the top one");
+            zones.note("the bottom limiter is the same as the top one");
+            break;
+        }
+        let g = &p.limiter(end).geometry;
+        let mut parts: Vec<(String, &crate::geometry::SolidOfRevolution)> =
+            vec![("envelope".into(), &g.envelope)];
+        for (k, part) in g.core.parts.iter().enumerate() {
+            parts.push((format!("backbone {}", k + 1), part));
+        }
+        for (name, solid) in parts {
+            for (i, &(sv, rv)) in solid.profile.iter().enumerate() {
+                prof.row(vec![
+                    end.name().into(),
+                    name.clone().into(),
+                    (i + 1).into(),
+                    q(u, Shown::Length, sv),
+                    q(u, Shown::Length, rv),
+                ]);
+            }
+        }
+        for z in &g.zones.zones {
+            let material = p
+                .materials
+                .get(z.material)
+                .map_or("?".to_string(), |m| m.name.clone());
+            let cells = format!("{:?}", z.cells).to_lowercase();
+            if z.rest {
+                zones.row(vec![
+                    end.name().into(),
+                    z.name.clone().into(),
+                    "the rest".into(),
+                    Cell::Empty,
+                    Cell::Empty,
+                    Cell::Empty,
+                    Cell::Empty,
+                    cells.clone().into(),
+                    material.clone().into(),
+                    q(u, Shown::Pressure, z.crush_strength),
+                ]);
+            }
+            for (k, rg) in z.regions.iter().enumerate() {
+                let b = |v: f64| {
+                    if v.is_finite() {
+                        q(u, Shown::Length, v)
+                    } else {
+                        Cell::Empty
+                    }
+                };
+                zones.row(vec![
+                    end.name().into(),
+                    z.name.clone().into(),
+                    (k + 1).into(),
+                    b(rg.s_min),
+                    b(rg.s_max),
+                    b(rg.r_min),
+                    b(rg.r_max),
+                    cells.clone().into(),
+                    material.clone().into(),
+                    q(u, Shown::Pressure, z.crush_strength),
+                ]);
+            }
+        }
+    }
+    zones.note("a region is a box of the (s, r) half-plane; an empty bound is unbounded; the honeycomb of a zone is what lies in its boxes, inside the envelope and outside the backbone");
+    if let Some(n) = inferred_note(p) {
+        prof.note(n.clone());
+        zones.note(n);
+    }
+    (prof, zones)
+}
+
+/// The assumptions and limitations a reviewer needs, with this study's values.
+fn assumptions_html(s: &Study, u: UnitSystem) -> String {
+    let p = &s.package;
+    let mut items: Vec<String> = Vec::new();
+    items.push(format!(
+        "<strong>Model.</strong> {}. The static force-crush curve of each limiter comes from the interpenetration of its envelope with the target and of the backbone with the honeycomb (paper section 4): F = min(p1 A1, p2 A2) at every increment. The planar model treats the package as a rigid body with three degrees of freedom (two translations and the axis angle) run to rest; the paper model is the paper's three steps (primary crush, rotation about the pivot, secondary impact) and refuses the small angles where the secondary end reaches the target during the primary crush.",
+        escape(&crate::validation::report::model_text(&s.options.model))
+    ));
+    items.push("<strong>Deceleration.</strong> Every deceleration is the contact force over the weight, z F / (M g): what an accelerometer at the CG reads (the kinematic acceleration is one g less while gravity acts). The end readings add the rigid-body rotation terms.".into());
+    items.push("<strong>Strain definition (a choice the paper leaves open).</strong> eps = (d_ext + d_int) / T(theta) at both interfaces, T the available crush (the honeycomb depth between the envelope's and the backbone's lowest points along the vertical). Lock-up therefore stiffens both interfaces together as d approaches T; d = T is the crush at which the backbone reaches the target, and a drop that needs more BOTTOMS OUT.".into());
+    items.push("<strong>Off-axis law (a choice).</strong> Uniaxial honeycomb loaded at angle phi to its cells resists with p(phi) = p_c (cos^2 phi + rho sin^2 phi), rho the transverse ratio (LS-DYNA's uncoupled honeycomb); exact at 0 and 90 deg, monotone between. Cross-core honeycomb has rho = 1.".into());
+    let unload: Vec<String> = [End::Top, End::Bottom]
+        .iter()
+        .map(|&e| {
+            format!(
+                "{} {}",
+                e.name(),
+                u.show(Shown::Stiffness, p.limiter(e).unloading_stiffness)
+            )
+        })
+        .collect();
+    items.push(format!(
+        "<strong>Unloading.</strong> Crush is permanent: below the maximum crush a limiter follows an elastic line of the deck's unloading stiffness ({}), stiffened to the curve's tangent at the turn when softer (a warning says so), with a damping ratio of {} on the unloading line (planar model). The restitution of a rebound follows from these two numbers, which the paper does not give: they matter for rebounds and later impacts, not for the primary peak.",
+        unload.join(", "),
+        super::plot_number(s.options.unloading_damping)
+    ));
+    items.push("<strong>Dynamic multiplier.</strong> z multiplies the static resistance (z = a + b v on the local crush velocity, or as the deck gives it).".into());
+    items.push(format!(
+        "<strong>Tolerance cases.</strong> Crush strengths x factor x the material's temperature factor; mass and inertia x the weight factor (the limiters' own masses unchanged). {}",
+        crate::design::tables::coinciding_cases_note(s)
+            .map_or(String::new(), |w| escape(&w))
+    ));
+    if p.geometry_inferred {
+        items.push("<strong>Geometry inferred.</strong> This package's dimensions were read off the paper's published figures (it gives no drawings): envelopes, backbone and zone boundaries are estimates, not the real design. Its results show how the method behaves on a package like HI-STAR 100; they are no statement about the real package.".into());
+    }
+    items.push("<strong>Not modelled.</strong> The overpack striking the target after bottoming (the run stops there), deformation of the overpack and the attachments, friction of the honeycomb against the target beyond the chosen friction model, strain-rate effects other than the multiplier, and the target's own compliance (it is unyielding, as the regulation requires).".into());
+    let mut o = String::from("<ul class=\"assumptions\">");
+    for i in items {
+        o.push_str(&format!("<li>{i}</li>"));
+    }
+    o.push_str("</ul><p class=\"note\">The equations and every choice are in docs/method.md.</p>");
+    o
+}
+
 const STYLE: &str = "<style>
-body{font-family:sans-serif;max-width:1100px;margin:1em auto;padding:0 1em;color:#222}
-h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
-nav a{margin-right:1em}
-.verdict{font-weight:bold;padding:.5em;border-radius:4px}
-.verdict.pass{background:#e6f4e6;color:#165016}.verdict.fail{background:#fbe5e5;color:#8a1010}
-.inferred{background:#fff5d6;padding:.4em;border-left:4px solid #e0b000}
+body{font-family:sans-serif;max-width:1150px;margin:1em auto;padding:0 1em;color:#222;line-height:1.35}
+h1{font-size:1.5em;margin:.3em 0}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.6em}
+.verdict-box{border:2px solid;border-radius:6px;padding:.2em .8em .5em;margin:.6em 0}
+.verdict-box h2{margin-top:.3em;border:none;font-size:1.35em}
+.verdict-box.pass{border-color:#2a7a2a;background:#f1faf1}.verdict-box.pass h2{color:#165016}
+.verdict-box.fail{border-color:#a01010;background:#fdf2f2}.verdict-box.fail h2{color:#8a1010}
+.verdict-box table{font-size:.85em;background:white}
+.context{margin:.2em 0 .5em}
+.inferred{background:#fff5d6;padding:.4em;border-left:4px solid #e0b000;margin:.4em 0}
+.warning{background:#fff5d6;padding:.3em .5em;border-left:4px solid #e08000;font-size:.9em}
 .meta,.note,.files{font-size:.85em;color:#555}
+nav#toc ol{columns:2;margin:.3em 0}nav#toc h2{margin-top:.8em}
 table{border-collapse:collapse;font-size:.8em;margin:.5em 0}
 caption{text-align:left;font-weight:bold;padding:.3em 0}
-th,td{border:1px solid #ccc;padding:.15em .4em;text-align:right}
-th{background:#f0f0f0}
-td.fail{color:#a00;font-weight:bold}td.pass{color:#070}
+th,td{border:1px solid #ccc;padding:.15em .4em;text-align:right;vertical-align:top}
+td.text{text-align:left}
+th{background:#f0f0f0;text-align:left}
+td.fail{color:#a00;font-weight:bold}td.pass{color:#070;font-weight:bold}td.dnf{color:#8a5a00;font-weight:bold}
 .table{overflow-x:auto}
 figure{margin:1em 0}figure svg{max-width:100%;height:auto}
 figcaption{font-size:.85em;color:#444}
+.side-by-side{display:flex;gap:1em;align-items:flex-start}.side-by-side>div{flex:1 1 50%;min-width:0}
+pre.deck{font-size:.75em;background:#f7f7f7;padding:.5em;overflow-x:auto;white-space:pre-wrap}
+summary{cursor:pointer;color:#114;font-size:.9em;margin:.3em 0}
+ul.assumptions li{margin:.3em 0}
 footer{margin-top:3em;font-size:.8em;color:#666}
+@media (max-width:900px){.side-by-side{display:block}}
+@media print{
+ body{max-width:none;margin:0;font-size:10pt}
+ details>*{display:block!important}
+ details::details-content{display:block!important;content-visibility:visible!important;height:auto!important}
+ details>summary{list-style:none;font-weight:bold}
+ nav#toc a{color:#222;text-decoration:none}
+ section{break-inside:auto}figure,table{break-inside:avoid}
+ .table{overflow:visible}
+}
 </style>";
 
 const CHECK_SCRIPT: &str = "<script>
 (function(){
   var errors=[];
   window.addEventListener('error',function(e){errors.push(String(e.message));});
+  // print-to-PDF: every collapsed section open
+  window.addEventListener('beforeprint',function(){
+    var d=document.querySelectorAll('details');
+    for(var i=0;i<d.length;i++){d[i].setAttribute('data-was-open',d[i].open?'1':'0');d[i].open=true;}
+  });
+  window.addEventListener('afterprint',function(){
+    var d=document.querySelectorAll('details');
+    for(var i=0;i<d.length;i++){if(d[i].getAttribute('data-was-open')==='0'){d[i].open=false;}}
+  });
   function check(){
     var figs=document.querySelectorAll('figure.plot');
-    var missing=[];
+    var missing=[],outside=[];
     for(var i=0;i<figs.length;i++){
       var s=figs[i].querySelector('svg');
-      if(!s||s.querySelectorAll('polyline,path,line').length===0){missing.push(figs[i].id);}
+      if(!s||s.querySelectorAll('polyline,path,line').length===0){missing.push(figs[i].id);continue;}
+      var area=s.querySelector('rect.plot-area');
+      if(!area){outside.push(figs[i].id+':no-frame');continue;}
+      var a=area.getBBox();
+      var els=s.querySelectorAll('g.data polyline,g.data line,g.data circle');
+      for(var j=0;j<els.length;j++){
+        var b=els[j].getBBox();
+        if(b.x<a.x-1.5||b.y<a.y-1.5||b.x+b.width>a.x+a.width+1.5||b.y+b.height>a.y+a.height+1.5){outside.push(figs[i].id);break;}
+      }
     }
+    var toc=document.getElementById('toc');
+    var tocTop=toc?Math.round(toc.getBoundingClientRect().top+window.scrollY):-1;
     document.body.setAttribute('data-plot-check',
-      (missing.length===0&&errors.length===0?'ok':'bad')+' plots='+figs.length+
-      ' missing='+missing.join(',')+' errors='+errors.join('|'));
+      (missing.length===0&&outside.length===0&&errors.length===0?'ok':'bad')+' plots='+figs.length+
+      ' missing='+missing.join(',')+' outside='+outside.join(',')+' errors='+errors.join('|'));
+    document.body.setAttribute('data-layout-check','toc-top='+tocTop+' viewport='+window.innerHeight+' width='+window.innerWidth);
   }
   check();
 })();

@@ -8,3 +8,8 @@ pub mod plots;
 pub mod table;
 
 pub use table::Table;
+
+/// A number for running text: at most three decimals, trailing zeros dropped (1, 0.562, 54.256).
+pub fn plot_number(x: f64) -> String {
+    crate::design::problems::short_number(x)
+}

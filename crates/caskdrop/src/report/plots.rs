@@ -8,8 +8,8 @@ use crate::dynamics::Response;
 use crate::geometry::SolidOfRevolution;
 use crate::package::{End, Package};
 use crate::pipeline::single_impact_angle;
-use crate::plot::{LinePlot, PlotError, Series};
-use crate::units::{UnitSystem, G0};
+use crate::plot::{LinePlot, LineStyle, PlotError, Series};
+use crate::units::{Shown, UnitSystem, G0};
 
 /// A zone's (name, legend label, outline points).
 type ZoneOutline = (String, String, Vec<(f64, f64)>);
@@ -95,57 +95,122 @@ pub fn profile_svg(p: &Package, u: UnitSystem) -> Result<String, PlotError> {
     .with_series(Series::new("limiter envelope", env))
     .with_series(Series::new("overpack", op))
     .with_series(Series::new("backbone (rigid)", core));
-    for (_, label, pts) in zones {
-        let s = Series::new(label, pts).dashed();
+    let styles = [LineStyle::Dashed, LineStyle::Dotted, LineStyle::DashDot];
+    for (k, (_, label, pts)) in zones.into_iter().enumerate() {
+        let s = Series::new(label, pts).styled(styles[k % styles.len()]);
         plot = plot.with_series(s);
     }
-    plot.with_size(1000, 560).to_svg()
+    plot.with_size(1000, 560).with_equal_aspect().to_svg()
 }
 
-/// Static F-d curves (force against total crush), one per (label, curve), with F / (M g) in the
-/// legend's units.
+/// Static F-d curves (force against total crush), one per (label, curve). The force axis ends
+/// a little above the plateau (1.6 x the highest force at lock-up), with each curve's lock-up
+/// crush marked: past it the force rises steeply to its value at the available crush, which a
+/// note gives (off the scale).
 pub fn fd_svg(
     p: &Package,
     curves: &[(String, CrushCurve)],
     u: UnitSystem,
 ) -> Result<String, PlotError> {
+    let fu = u.force_unit();
+    let at = |c: &CrushCurve, d: f64| crate::testdata::interp(&c.d, &c.force, d);
+    let plateau = curves
+        .iter()
+        .map(|(_, c)| at(c, c.lockup_crush))
+        .filter(|f| f.is_finite())
+        .fold(0.0_f64, f64::max);
+    let dmax = curves
+        .iter()
+        .map(|(_, c)| c.available)
+        .fold(0.0_f64, f64::max);
     let mut plot = LinePlot::new(
         format!(
             "Static F-d curves, top limiter, nominal strengths ({})",
             p.name
         ),
         format!("total crush d [{}]", u.length_unit()),
-        format!("force F [{}]", u.force_unit()),
+        format!("force F [{fu}]"),
     );
-    for (label, c) in curves {
+    let styles = [
+        LineStyle::Solid,
+        LineStyle::Dashed,
+        LineStyle::Dotted,
+        LineStyle::DashDot,
+    ];
+    let mut top = Vec::new();
+    for (k, (label, c)) in curves.iter().enumerate() {
         let pts =
             c.d.iter()
                 .zip(&c.force)
                 .map(|(&d, &f)| (u.length(d), u.force(f)))
                 .collect();
-        plot = plot.with_series(Series::new(
-            format!(
-                "{label} (available {:.2} {})",
-                u.length(c.available),
-                u.length_unit()
-            ),
-            pts,
-        ));
+        plot = plot.with_series(
+            Series::new(
+                format!(
+                    "{label} (lock-up at {}, available {})",
+                    u.show(Shown::Length, c.lockup_crush),
+                    u.show(Shown::Length, c.available)
+                ),
+                pts,
+            )
+            .styled(styles[k % styles.len()]),
+        );
+        if let Some(f) = c.force.last() {
+            top.push(format!("{label} {:.0} {fu}", u.force(*f)));
+        }
+    }
+    if plateau > 0.0 {
+        plot = plot
+            .with_y_range(0.0, u.force(1.6 * plateau))
+            .with_x_range(0.0, u.length(dmax) * 1.02)
+            .with_note(format!(
+                "past lock-up the honeycomb is solid and F rises steeply, off this scale; at the available crush: {}",
+                top.join(", ")
+            ));
     }
     plot.with_size(900, 520).to_svg()
 }
 
-/// Vertical CG deceleration against time, one series per (label, response), with the g limit.
+/// Deceleration at the CG (the contact force over the weight, what an accelerometer reads)
+/// against time, one series per (label, response), with the g limit. The time axis covers the
+/// primary and secondary impacts (rebounds and resting contact after them are cut off and
+/// said so).
 pub fn histories_svg(limit_g: f64, runs: &[(String, Response)]) -> Result<String, PlotError> {
+    let end = runs
+        .iter()
+        .flat_map(|(_, r)| {
+            r.impacts
+                .iter()
+                .filter(|i| i.kind != crate::dynamics::ImpactKind::Later)
+                .map(|i| i.t_contact + i.duration)
+        })
+        .filter(|t| t.is_finite())
+        .fold(0.0_f64, f64::max);
+    let last = runs
+        .iter()
+        .filter_map(|(_, r)| r.history.last().map(|h| h.t))
+        .fold(0.0_f64, f64::max);
     let mut plot = LinePlot::new(
-        "Deceleration time histories of the governing cases (CG, vertical)",
+        "Deceleration time histories of the governing cases (CG)",
         "time from first contact [ms]",
-        "deceleration [g]",
+        "deceleration at the CG, contact force / weight [g]",
     )
     .with_limit(format!("limit {limit_g:.0} g"), limit_g);
-    for (label, r) in runs {
-        let pts = r.history.iter().map(|h| (h.t * 1e3, h.ay_g)).collect();
-        plot = plot.with_series(Series::new(label.clone(), pts));
+    let styles = [
+        LineStyle::Solid,
+        LineStyle::Dashed,
+        LineStyle::Dotted,
+        LineStyle::DashDot,
+    ];
+    for (k, (label, r)) in runs.iter().enumerate() {
+        let pts = r.history.iter().map(|h| (h.t * 1e3, h.reading_g)).collect();
+        plot = plot.with_series(Series::new(label.clone(), pts).styled(styles[k % styles.len()]));
+    }
+    if end > 0.0 && last > 1.15 * end {
+        plot = plot.with_x_range(0.0, 1.15 * end * 1e3).with_note(format!(
+            "to the end of the primary and secondary impacts; the runs go on to {:.0} ms (rebounds, then the package at rest on the target at 1 g)",
+            last * 1e3
+        ));
     }
     plot.with_size(900, 520).to_svg()
 }
@@ -207,22 +272,25 @@ pub fn peak_g_svg(s: &Study, e: &Envelope) -> Result<String, PlotError> {
             p.name
         ),
         "drop angle theta [deg]",
-        "peak deceleration at the CG [g]",
+        "peak deceleration at the CG, contact force / weight [g]",
     )
     .with_series(Series::new(
         "primary, max over cases",
         by_angle(e, |v| max_of(v, |p| p.primary.as_ref().map(|i| i.peak_g))),
     ))
-    .with_series(Series::new(
-        "secondary, max over cases",
-        by_angle(e, |v| max_of(v, |p| p.secondary.as_ref().map(|i| i.peak_g))),
-    ))
+    .with_series(
+        Series::new(
+            "secondary, max over cases",
+            by_angle(e, |v| max_of(v, |p| p.secondary.as_ref().map(|i| i.peak_g))),
+        )
+        .styled(LineStyle::Dashed),
+    )
     .with_series(
         Series::new(
             "all impacts, min over cases",
             by_angle(e, |v| min_of(v, |p| Some(p.peak_g))),
         )
-        .dashed(),
+        .styled(LineStyle::Dotted),
     )
     .with_limit(format!("limit {:.0} g", e.limit_g), e.limit_g)
     .with_marker(
@@ -259,12 +327,15 @@ pub fn crush_svg(s: &Study, e: &Envelope, u: UnitSystem) -> Result<String, PlotE
         "primary, deepest over cases",
         by_angle(e, |v| l(max_of(v, |p| p.primary.as_ref().map(|i| i.crush)))),
     ))
-    .with_series(Series::new(
-        "secondary, deepest over cases",
-        by_angle(e, |v| {
-            l(max_of(v, |p| p.secondary.as_ref().map(|i| i.crush)))
-        }),
-    ))
+    .with_series(
+        Series::new(
+            "secondary, deepest over cases",
+            by_angle(e, |v| {
+                l(max_of(v, |p| p.secondary.as_ref().map(|i| i.crush)))
+            }),
+        )
+        .styled(LineStyle::Dashed),
+    )
     .with_series(
         Series::new(
             "available crush, primary (overpack contact)",
@@ -272,7 +343,7 @@ pub fn crush_svg(s: &Study, e: &Envelope, u: UnitSystem) -> Result<String, PlotE
                 l(min_of(v, |p| p.primary.as_ref().map(|i| i.available)))
             }),
         )
-        .dashed(),
+        .styled(LineStyle::Dotted),
     )
     .with_marker(
         format!("CG over corner {:.1} deg", c.theta.to_degrees()),
