@@ -55,7 +55,16 @@ impl RecordArgs {
             accel_unit: self.accel_unit.clone(),
             positions: self.positions.clone(),
         };
-        let rec = read_csv(&self.file, &import)?;
+        let rec = read_csv(&self.file, &import).map_err(|e| {
+            let text = e.to_string();
+            if text.contains("no unit: ") {
+                anyhow::anyhow!(
+                    "{text} (--time-unit for the time column, --accel-unit for the channels)"
+                )
+            } else {
+                anyhow::Error::new(e)
+            }
+        })?;
         let opts = AnalysisOptions {
             filter: self.filter,
             scale: self.scale,

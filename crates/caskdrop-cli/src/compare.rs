@@ -75,8 +75,11 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
     let c = compare_with_prediction(&rec, &opts, args.channel.as_deref(), &r)?;
     let mut t = table(&c, u);
     t.title = format!(
-        "caskdrop compare: {} against {} at theta = {} deg ({:?} model)",
-        c.source, full.name, args.theta, o.model
+        "caskdrop compare: {} against {} at theta = {} deg ({})",
+        c.source,
+        full.name,
+        args.theta,
+        caskdrop::validation::report::model_text(&o.model)
     );
     if let Some(n) = inferred_note(&full) {
         t.note(n);

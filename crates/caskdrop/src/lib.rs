@@ -3,11 +3,16 @@
 //! AL-STAR limiters).
 //!
 //! Stages, each a module, data flowing one way:
-//! [`units`] (quantities at the boundary, SI inside) -> [`deck`] (input) -> [`package`] (checked
-//! package, SI) -> [`material`] (honeycomb pressure-strain law, section 3) and [`geometry`]
-//! (solids of revolution, interpenetration areas) -> [`crush`] (static F-d curves, section 4) ->
-//! [`dynamics`] (drops, section 6); [`testdata`] (accelerograms: filters, metrics, comparison);
-//! [`report`] and [`plot`] (tables and SVG plots).
+//! [`units`] (quantities at the boundary, SI inside; the unit systems and precision rule of
+//! every output) -> [`deck`] (input) -> [`package`] (checked package, SI) -> [`material`]
+//! (honeycomb pressure-strain law, section 3) and [`geometry`] (solids of revolution,
+//! interpenetration areas) -> [`crush`] (static F-d curves, section 4) -> [`dynamics`] (drops,
+//! section 6), driven by [`pipeline`] (tables of curves, the rigid body, one drop) ->
+//! [`design`] (tolerance cases, the envelope over the angle, governing cases, problems by
+//! cause, attachment demand, the verdict by criterion, Monte Carlo) and [`validation`] (Table 1,
+//! calibration); [`testdata`] (accelerograms: import, filters, metrics, synthetic records,
+//! comparison with a prediction); [`report`] (tables of typed cells as text, CSV, JSON and
+//! Markdown; the HTML report) and [`plot`] (SVG line plots).
 //!
 //! ```
 //! let package = caskdrop::deck::builtin_example().unwrap();

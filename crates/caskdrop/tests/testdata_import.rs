@@ -46,7 +46,7 @@ fn header_units_and_positions_are_converted_to_si() {
     assert!(
         r.warnings
             .iter()
-            .any(|w| w.contains("--time-unit s ignored")),
+            .any(|w| w.contains("the time unit given (s) ignored")),
         "{:?}",
         r.warnings
     );

@@ -79,16 +79,30 @@ pub fn predicted_reading(r: &Response, x: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The predicted reading resampled at the record's rate `rate` (with 20 % of the event's length
-/// of free fall before and after) and passed through the record's filter, so that both are
-/// measured on the same footing.
+/// The predicted reading over the primary and secondary impacts (to 20 % past their end: the
+/// rebounds and the resting contact of a run to rest are left out), resampled at the record's
+/// rate `rate` (with 20 % of the event's length of free fall before and after) and passed
+/// through the record's filter, so that both are measured on the same footing.
 pub fn filtered_prediction(
     r: &Response,
     x: f64,
     opts: &AnalysisOptions,
     rate: f64,
 ) -> Result<(Vec<f64>, Vec<f64>), TestDataError> {
-    let pred = predicted_reading(r, x);
+    // the impact the record is about: the primary and the secondary, not the rebounds and the
+    // resting contact (1 g for ever) of a run to rest
+    let end = r
+        .impacts
+        .iter()
+        .filter(|i| i.kind != crate::dynamics::ImpactKind::Later)
+        .map(|i| i.t_contact + i.duration)
+        .filter(|t| t.is_finite())
+        .fold(0.0_f64, f64::max);
+    let mut pred = predicted_reading(r, x);
+    if end > 0.0 {
+        let cut = end * 1.2;
+        pred.retain(|p| p.0 <= cut);
+    }
     let (t0, t1) = (
         pred.first().map_or(0.0, |p| p.0),
         pred.last().map_or(0.0, |p| p.0),

@@ -164,10 +164,16 @@ fn header_columns(
         .enumerate()
         .map(|(i, f)| {
             let (name, unit) = split_header_field(f);
-            let (q, flag, what) = if i == 0 {
-                (Quantity::Time, &opts.time_unit, "--time-unit")
+            // (quantity, the unit given in the options, what it is, a header example)
+            let (q, flag, what, example) = if i == 0 {
+                (Quantity::Time, &opts.time_unit, "time", "time [ms]")
             } else {
-                (Quantity::Acceleration, &opts.accel_unit, "--accel-unit")
+                (
+                    Quantity::Acceleration,
+                    &opts.accel_unit,
+                    "acceleration",
+                    "A1 [g]",
+                )
             };
             let err = |value: String, reason: String| TestDataError::Header {
                 file: file.to_string(),
@@ -179,7 +185,7 @@ fn header_columns(
             if let (Some(u), Some(f)) = (&unit, flag) {
                 if normalize_unit(u) != normalize_unit(f) {
                     warnings.push(format!(
-                        "column {} ({name}): header unit '{u}' used, {what} {f} ignored",
+                        "column {} ({name}): header unit '{u}' used, the {what} unit given ({f}) ignored",
                         i + 1
                     ));
                 }
@@ -187,7 +193,9 @@ fn header_columns(
             let unit = unit.or_else(|| flag.clone()).ok_or_else(|| {
                 err(
                     f.trim().to_string(),
-                    format!("no unit: write it in the header, e.g. '{name} [g]', or pass {what}"),
+                    format!(
+                        "no unit: write it in the header, e.g. '{example}', or give the {what} unit"
+                    ),
                 )
             })?;
             let factor = unit_factor(&unit, q).map_err(|e| err(unit.clone(), e))?;
