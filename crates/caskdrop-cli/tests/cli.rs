@@ -196,11 +196,12 @@ rest = true
     let out = stdout(&o);
     let row: Vec<&str> = out
         .lines()
-        .find(|l| l.trim_start().starts_with("single"))
+        .find(|l| l.trim_start().starts_with("primary"))
         .unwrap_or_else(|| panic!("no impact row in:\n{out}"))
         .split_whitespace()
         .collect();
-    assert_eq!(row[8], "10.000", "{out}");
+    // impact, limiter, t contact, three readings, three crushes, available
+    assert_eq!(row[9], "10.000", "{out}");
 }
 
 #[test]

@@ -54,7 +54,7 @@ fn compare_a_synthetic_record_with_the_prediction() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(
-        text.contains("peak deceleration [g]") && text.contains("Sprague-Geers"),
+        text.contains("peak deceleration") && text.contains("Sprague-Geers"),
         "{text}"
     );
     assert!(text.contains("geometry inferred"));

@@ -81,7 +81,8 @@ fn flags_give_units_to_a_headerless_file_and_positions_override() {
         ),
         "{m}"
     );
-    assert!(m.contains("raw.csv") && m.contains("--time-unit"), "{m}");
+    // the library names no CLI flag: "give the time unit" (the CLI's --time-unit)
+    assert!(m.contains("raw.csv") && m.contains("time unit"), "{m}");
 }
 
 #[test]

@@ -51,10 +51,21 @@ impl AreaTable {
             })
             .collect();
         let geom = &p.limiter(end).geometry;
-        let areas = thetas
+        let mut results: Vec<Result<CurveAreas, CrushError>> = thetas
             .par_iter()
             .map(|&th| CurveAreas::compute(geom, th, settings))
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect();
+        // a limiter with no honeycomb below its backbone at the lowest own angles (an end pad on
+        // a flush overpack end, at negative angles, where this end is the upper one and the
+        // overpack's rim is its lowest point): the table starts at the first angle with
+        // honeycomb (queries below it take that curve; the dynamics' bottoming test uses the
+        // geometric available crush, zero there)
+        let first_ok = results
+            .iter()
+            .position(|r| !matches!(r, Err(CrushError::NoCrush { .. })))
+            .unwrap_or(0);
+        let thetas = thetas[first_ok..].to_vec();
+        let areas = results.drain(first_ok..).collect::<Result<Vec<_>, _>>()?;
         Ok(AreaTable { thetas, areas })
     }
 }
