@@ -13,8 +13,9 @@
 //! use caskdrop::validation::{report::validate, tests_file::TestsFile};
 //! let package = caskdrop::deck::builtin_example().unwrap();
 //! let tests = TestsFile::builtin().unwrap();
-//! let report = validate(&package, &tests, caskdrop::dynamics::Model::Paper).unwrap();
-//! println!("{}", report.table().to_text());
+//! let model = caskdrop::dynamics::Model::Paper { carry_spin: false };
+//! let report = validate(&package, &tests, model).unwrap();
+//! println!("{}", report.table(caskdrop::units::UnitSystem::Us).to_text());
 //! ```
 
 pub mod calibrate;
