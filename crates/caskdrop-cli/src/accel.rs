@@ -104,6 +104,7 @@ pub fn run(args: &AccelArgs, u: UnitSystem) -> Result<Outcome> {
     let (report, filtered) = analyze(&rec, &opts)?;
     if let Some(o) = &args.json {
         let doc = serde_json::json!({
+            "metadata": record_metadata(&args.record.file, u),
             "units": "SI: accelerations m/s^2, times s, lengths m, velocities m/s",
             "report": report,
         });
@@ -119,6 +120,20 @@ pub fn run(args: &AccelArgs, u: UnitSystem) -> Result<Outcome> {
         }
     }
     Ok(Outcome::Done)
+}
+
+/// The metadata of a record's analysis: caskdrop's version, the command, the record (in place of
+/// a deck) and its SHA-256, the units.
+pub fn record_metadata(file: &std::path::Path, u: UnitSystem) -> serde_json::Value {
+    let text = std::fs::read(file).unwrap_or_default();
+    serde_json::json!({
+        "caskdrop_version": env!("CARGO_PKG_VERSION"),
+        "command": crate::command_line(),
+        "record": file.display().to_string(),
+        "record_sha256": caskdrop::report::table::sha256_hex(&text),
+        "units": u.to_string(),
+        "date_utc": caskdrop::report::table::utc_now(),
+    })
 }
 
 /// Pulse metrics per channel (and the CG fit), as tested or at full size, in unit system `u`.

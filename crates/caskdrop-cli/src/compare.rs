@@ -71,6 +71,7 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
         model: args.model.model()?,
         ..DropOptions::default()
     };
+    let o_model = o.model;
     let (r, _) = run_drop(&tested, args.theta, &o)?;
     let c = compare_with_prediction(&rec, &opts, args.channel.as_deref(), &r)?;
     let mut t = table(&c, u);
@@ -85,7 +86,22 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
         t.note(n);
     }
     if let Some(o) = &args.json {
-        o.write(serde_json::to_string_pretty(&c)?.as_bytes())?;
+        let mut meta = crate::metadata(
+            args.deck.as_deref(),
+            &caskdrop::validation::report::model_text(&o_model),
+            u,
+        )?;
+        meta.command = crate::command_line();
+        o.write(
+            serde_json::to_string_pretty(&serde_json::json!({
+                "metadata": meta,
+                "record": crate::accel::record_metadata(&args.record.file, u),
+                "units": "SI: accelerations m/s^2 (histories in g), times s, lengths m, velocities m/s",
+                "comparison": c,
+                "table": t.to_json_with(None),
+            }))?
+            .as_bytes(),
+        )?;
     }
     if let Some(o) = &args.svg {
         o.write(overlay(&c)?.as_bytes())?;

@@ -224,7 +224,17 @@ pub fn run_calibrate(a: &CalibrateArgs, u: UnitSystem) -> Result<Outcome> {
         dir.write("calibration.md", md.join("\n").as_bytes())?;
         dir.write(
             "calibration.json",
-            serde_json::to_string_pretty(&rep)?.as_bytes(),
+            serde_json::to_string_pretty(&serde_json::json!({
+                "metadata": crate::metadata(
+                    Some(&a.deck),
+                    &caskdrop::validation::report::model_text(&a.opts.model.model()?),
+                    u,
+                )?,
+                "units": "fitted values in each parameter's own unit (psi for crush strengths, s/m for dynamic.b); Table 1's: deceleration g (contact force over weight), crush in, duration ms",
+                "calibration": rep,
+                "tables": tables.iter().map(|t| t.to_json_with(None)).collect::<Vec<_>>(),
+            }))?
+            .as_bytes(),
         )?;
         dir.commit()?;
     }

@@ -112,11 +112,13 @@ def check_metadata(path, meta):
     if not isinstance(meta, dict):
         bad(path, "no metadata block")
         return
-    for key in ("caskdrop_version", "command", "deck", "deck_sha256", "model", "units"):
+    # a run on a deck names the deck and its model; an analysis of a record names the record
+    what = ("deck", "deck_sha256", "model") if "deck" in meta else ("record", "record_sha256")
+    for key in ("caskdrop_version", "command", "units") + what:
         if not meta.get(key):
             bad(path, f"metadata has no {key}")
-    if not HEX64.match(str(meta.get("deck_sha256", ""))):
-        bad(path, "metadata deck_sha256 is not 64 hex digits")
+    if not HEX64.match(str(meta.get(what[1], ""))):
+        bad(path, f"metadata {what[1]} is not 64 hex digits")
 
 
 def check_json(path):

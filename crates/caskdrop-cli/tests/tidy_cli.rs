@@ -65,6 +65,27 @@ fn every_file_loads_in_python_with_numbers_where_numbers_belong() {
     for (d, args) in &dirs {
         run(args, d);
     }
+    // the record analyses' JSON, beside the drop that made the record
+    let d = &dirs[3].0;
+    let rec = d.join("accelerogram.csv");
+    for (cmd, extra) in [
+        ("accel", vec!["--filter", "cfc180"]),
+        ("compare", vec!["--theta", "15", "--filter", "cfc180"]),
+    ] {
+        let o = bin()
+            .arg(cmd)
+            .arg(&rec)
+            .args(extra)
+            .arg("--json")
+            .arg(d.join(format!("{cmd}.json")))
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{cmd}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
     // the drop's files: no NaN in the history (the paper model does not track the far limiter)
     for d in [&dirs[3].0, &dirs[4].0] {
         let h = std::fs::read_to_string(d.join("history.csv")).unwrap();
