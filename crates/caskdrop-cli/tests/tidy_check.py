@@ -144,10 +144,20 @@ def check_json(path):
                 if v is not None and not is_number(v):
                     bad(path, f"column '{c['header']}' (unit {c['unit']}) holds {v!r}")
                     break
+        headers = [c["header"] for c in cols]
+        if "case" in headers and any(
+            isinstance(r[headers.index("case")], int) for r in j["rows"]
+        ):
+            cases = j.get("cases")
+            k = headers.index("case")
+            if not isinstance(cases, list) or not cases:
+                bad(path, "a 'case' column without the case list it refers to")
+            elif any(r[k] is not None and not (0 <= r[k] < len(cases)) for r in j["rows"]):
+                bad(path, "a case index outside the case list")
         try:
             import pandas
 
-            pandas.DataFrame(j["rows"], columns=[c["header"] for c in cols])
+            pandas.DataFrame(j["rows"], columns=headers)
         except ImportError:
             pass
     elif isinstance(j, dict) and "metadata" in j:

@@ -50,6 +50,38 @@ pub fn case_cells(s: &Study, ci: usize) -> Vec<Cell> {
     v
 }
 
+/// The case list a "case" column refers to, for the JSON files: index, label, factors and
+/// temperature (C).
+pub fn case_list_json(s: &Study) -> serde_json::Value {
+    let zones = super::cases::zone_names(&s.package);
+    serde_json::Value::Array(
+        s.cases
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                serde_json::json!({
+                    "case": i,
+                    "label": c.label,
+                    "strength_factor": c.crush_factor,
+                    "zone_strength_factors": zones
+                        .iter()
+                        .zip(&c.zone_factors)
+                        .map(|(z, f)| (z.clone(), serde_json::json!(f)))
+                        .collect::<serde_json::Map<String, serde_json::Value>>(),
+                    "weight_factor": c.weight_factor,
+                    "temperature_c": celsius(c.temperature),
+                })
+            })
+            .collect(),
+    )
+}
+
+/// Attach the case list to a table whose "case" column refers to it.
+fn with_cases(mut t: Table, s: &Study) -> Table {
+    t.json_extra.push(("cases".into(), case_list_json(s)));
+    t
+}
+
 fn factor(f: f64) -> Cell {
     Cell::Num(f, crate::report::table::Fmt::Trim(4))
 }
@@ -91,7 +123,7 @@ pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
     if let Some(n) = coinciding_cases_note(s) {
         t.note(n);
     }
-    t
+    with_cases(t, s)
 }
 
 /// Cases that give the same package (same strengths, same mass): e.g. a temperature factor of 1
@@ -208,7 +240,7 @@ pub fn points_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         t.row(row);
     }
     notes(&mut t, s, e);
-    t
+    with_cases(t, s)
 }
 
 fn notes(t: &mut Table, s: &Study, e: &Envelope) {
@@ -281,7 +313,7 @@ pub fn governing_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         t.note(format!("FAIL: {fl}"));
     }
     notes(&mut t, s, e);
-    t
+    with_cases(t, s)
 }
 
 /// Every point that does not pass, one row per point and cause: case, angle, cause, the
@@ -321,7 +353,7 @@ pub fn problems_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         }
     }
     notes(&mut t, s, e);
-    t
+    with_cases(t, s)
 }
 
 /// One row per tolerance case: its factors, mass, zone strengths and its worst values over the
@@ -398,7 +430,7 @@ pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         t.note(n);
     }
     notes(&mut t, s, e);
-    t
+    with_cases(t, s)
 }
 
 /// Attachment demand at the governing cases against the deck's capacity (objective ii).
@@ -463,7 +495,7 @@ pub fn attachment_table(
     if let Some(n) = inferred_note(&s.package) {
         t.note(n);
     }
-    t
+    with_cases(t, s)
 }
 
 /// The verdict, one row per acceptance criterion: PASS, FAIL, not checked or incomplete.

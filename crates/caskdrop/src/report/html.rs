@@ -952,11 +952,11 @@ caption{text-align:left;font-weight:bold;padding:.3em 0}
 th,td{border:1px solid #ccc;padding:.15em .4em;text-align:right;vertical-align:top}
 td.text{text-align:left}
 th{background:#f0f0f0;text-align:left}
-td.fail{color:#a00;font-weight:bold}td.pass{color:#070;font-weight:bold}td.dnf{color:#8a5a00;font-weight:bold}
+td.fail{color:#a00;font-weight:bold;text-align:left}td.pass{color:#070;font-weight:bold;text-align:left}td.dnf{color:#8a5a00;font-weight:bold;text-align:left}
 .table{overflow-x:auto}
 figure{margin:1em 0}figure svg{max-width:100%;height:auto}
 figcaption{font-size:.85em;color:#444}
-.side-by-side{display:flex;gap:1em;align-items:flex-start}.side-by-side>div{flex:1 1 50%;min-width:0}
+.side-by-side{display:flex;gap:1em;align-items:flex-start}.side-by-side>div{flex:2 1 0;min-width:0}.side-by-side>div.geometry{flex:1.4 1 0}
 pre.deck{font-size:.75em;background:#f7f7f7;padding:.5em;overflow-x:auto;white-space:pre-wrap}
 summary{cursor:pointer;color:#114;font-size:.9em;margin:.3em 0}
 ul.assumptions li{margin:.3em 0}

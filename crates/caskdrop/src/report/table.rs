@@ -353,6 +353,8 @@ pub struct Table {
     pub rows: Vec<Vec<Cell>>,
     /// lines printed under the table (sources, flags, warnings)
     pub notes: Vec<String>,
+    /// more members of the JSON document (e.g. the case list a "case" column refers to)
+    pub json_extra: Vec<(String, Value)>,
 }
 
 impl Table {
@@ -363,6 +365,7 @@ impl Table {
             headers: headers.iter().map(|h| h.to_string()).collect(),
             rows: Vec::new(),
             notes: Vec::new(),
+            json_extra: Vec::new(),
         }
     }
 
@@ -373,6 +376,7 @@ impl Table {
             headers,
             rows: Vec::new(),
             notes: Vec::new(),
+            json_extra: Vec::new(),
         }
     }
 
@@ -552,6 +556,9 @@ impl Table {
         doc.insert("columns".into(), Value::Array(columns));
         doc.insert("rows".into(), Value::Array(rows));
         doc.insert("notes".into(), json!(self.notes));
+        for (k, v) in &self.json_extra {
+            doc.insert(k.clone(), v.clone());
+        }
         Value::Object(doc)
     }
 
