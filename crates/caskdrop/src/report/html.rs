@@ -367,6 +367,7 @@ pub fn inputs_table(s: &Study, u: UnitSystem) -> Table {
         "dynamic model".into(),
         crate::validation::report::model_text(&s.options.model),
     );
+    t.note(crate::design::tables::DECEL_NOTE);
     if let Some(n) = inferred_note(p) {
         t.note(n);
     }

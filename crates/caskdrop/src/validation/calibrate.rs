@@ -24,6 +24,10 @@ use crate::package::Package;
 use crate::pipeline::DropOptions;
 use crate::report::table::{num, Cell, Fmt, Table};
 use crate::units::{UnitSystem, INCH, PSI};
+
+/// The deceleration convention, on every table with a deceleration.
+const DECEL_NOTE: &str =
+    "decel: the contact force over the weight, z F / (M g) (an accelerometer reading)";
 use serde::Serialize;
 
 /// Weights of the three quantities in the cost.
@@ -834,6 +838,7 @@ impl CalibrationReport {
                 num(r.weight, 3),
             ]);
         }
+        t.note(DECEL_NOTE);
         t
     }
 
@@ -852,6 +857,7 @@ impl CalibrationReport {
             t.row(row);
         }
         t.note("1 % more of the parameter changes the prediction by (value) %; a case no parameter moves cannot be fitted by them");
+        t.note(DECEL_NOTE);
         t
     }
 }

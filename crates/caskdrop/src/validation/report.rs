@@ -596,6 +596,7 @@ pub fn similitude_units(
         }
     }
     t.note(format!("scale s = {s}"));
+    t.note("decel: the contact force over the weight, z F / (M g) (an accelerometer reading)");
     t.note(format!("replica scaling: a x {s}, crush / {s}, duration / {s}; exact without gravity, so the difference is gravity's effect (the replica's 1 g is {s} g at full size)"));
     if let Some(n) = inferred_note(full) {
         t.note(n);
