@@ -112,11 +112,13 @@ def check_metadata(path, meta):
     if not isinstance(meta, dict):
         bad(path, "no metadata block")
         return
-    for key in ("caskdrop_version", "command", "deck", "deck_sha256", "model", "units"):
+    # a run on a deck names the deck and its model; an analysis of a record names the record
+    what = ("deck", "deck_sha256", "model") if "deck" in meta else ("record", "record_sha256")
+    for key in ("caskdrop_version", "command", "units") + what:
         if not meta.get(key):
             bad(path, f"metadata has no {key}")
-    if not HEX64.match(str(meta.get("deck_sha256", ""))):
-        bad(path, "metadata deck_sha256 is not 64 hex digits")
+    if not HEX64.match(str(meta.get(what[1], ""))):
+        bad(path, f"metadata {what[1]} is not 64 hex digits")
 
 
 def check_json(path):
@@ -142,10 +144,20 @@ def check_json(path):
                 if v is not None and not is_number(v):
                     bad(path, f"column '{c['header']}' (unit {c['unit']}) holds {v!r}")
                     break
+        headers = [c["header"] for c in cols]
+        if "case" in headers and any(
+            isinstance(r[headers.index("case")], int) for r in j["rows"]
+        ):
+            cases = j.get("cases")
+            k = headers.index("case")
+            if not isinstance(cases, list) or not cases:
+                bad(path, "a 'case' column without the case list it refers to")
+            elif any(r[k] is not None and not (0 <= r[k] < len(cases)) for r in j["rows"]):
+                bad(path, "a case index outside the case list")
         try:
             import pandas
 
-            pandas.DataFrame(j["rows"], columns=[c["header"] for c in cols])
+            pandas.DataFrame(j["rows"], columns=headers)
         except ImportError:
             pass
     elif isinstance(j, dict) and "metadata" in j:
