@@ -192,10 +192,12 @@ pub fn history_csv(r: &Response) -> String {
         "alpha [rad/s^2]",
         "approach_top [m]",
         "approach_bottom [m]",
+        "crush_top [m]",
+        "crush_bottom [m]",
         "force_top [N]",
         "force_bottom [N]",
     ];
-    let rows: Vec<[f64; 15]> = r
+    let rows: Vec<[f64; 17]> = r
         .history
         .iter()
         .map(|h| {
@@ -213,6 +215,8 @@ pub fn history_csv(r: &Response) -> String {
                 h.alpha,
                 h.approach[0],
                 h.approach[1],
+                h.crush[0],
+                h.crush[1],
                 h.force[0],
                 h.force[1],
             ]
