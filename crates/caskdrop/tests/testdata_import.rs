@@ -81,7 +81,12 @@ fn flags_give_units_to_a_headerless_file_and_positions_override() {
         ),
         "{m}"
     );
-    assert!(m.contains("raw.csv") && m.contains("--time-unit"), "{m}");
+    // the hint fits the column; the library names no command-line flag (the CLI adds them)
+    assert!(
+        m.contains("raw.csv") && m.contains("'time [ms]'") && m.contains("give the time unit"),
+        "{m}"
+    );
+    assert!(!m.contains("--"), "{m}");
 }
 
 #[test]
