@@ -63,10 +63,10 @@ fn compare_a_synthetic_record_with_the_prediction() {
         .lines()
         .find(|l| l.contains("peak deceleration"))
         .expect("peak row");
+    // the error [%] is the last column
     let err: f64 = line
         .split_whitespace()
-        .rev()
-        .nth(1)
+        .next_back()
         .and_then(|v| v.parse().ok())
         .expect("error %");
     assert!(err.abs() < 3.0, "{line}");

@@ -392,8 +392,9 @@ pub fn paper_slapdown(
         return Err(DynamicsError::PaperModelNotApplicable {
             theta_deg: case.theta.to_degrees(),
             reason: format!(
-                "the secondary limiter reaches the target during the primary crush (it is {:.3} m into it when the rotation step starts)",
-                d2_start
+                "the secondary limiter reaches the target during the primary crush (it is {:.3} m, {:.2} in, into it when the rotation step starts)",
+                d2_start,
+                d2_start / crate::units::INCH
             ),
         });
     }
