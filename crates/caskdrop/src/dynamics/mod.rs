@@ -52,7 +52,8 @@ pub use paper::paper_slapdown;
 pub use planar::planar_drop;
 pub use response::{
     Bottoming, EndReason, EnergyBalance, EventRecord, HistoryRow, ImpactKind, ImpactSummary,
-    Limiter, Outcome, Response, ResponseKind, Warning, ENERGY_TOLERANCE, RESTITUTION_WARNING,
+    Limiter, Outcome, Response, ResponseKind, Warning, ENERGY_TOLERANCE, HISTORY_COLUMNS,
+    RESTITUTION_WARNING,
 };
 pub use single::{single_impact, Striker};
 

@@ -332,6 +332,52 @@ pub struct HistoryRow {
     pub force: [f64; 2],
 }
 
+/// The columns of a history row (SI units in the header), in the order of [`HistoryRow::values`].
+pub const HISTORY_COLUMNS: [&str; 17] = [
+    "t [s]",
+    "x [m]",
+    "y [m]",
+    "vx [m/s]",
+    "vy [m/s]",
+    "ax [g]",
+    "ay [g]",
+    "reading_cg [g]",
+    "phi [rad]",
+    "omega [rad/s]",
+    "alpha [rad/s^2]",
+    "approach_top [m]",
+    "approach_bottom [m]",
+    "crush_top [m]",
+    "crush_bottom [m]",
+    "force_top [N]",
+    "force_bottom [N]",
+];
+
+impl HistoryRow {
+    /// The row's values in the order of [`HISTORY_COLUMNS`].
+    pub fn values(&self) -> [f64; 17] {
+        [
+            self.t,
+            self.x,
+            self.y,
+            self.vx,
+            self.vy,
+            self.ax_g,
+            self.ay_g,
+            self.reading_g,
+            self.phi,
+            self.omega,
+            self.alpha,
+            self.approach[0],
+            self.approach[1],
+            self.crush[0],
+            self.crush[1],
+            self.force[0],
+            self.force[1],
+        ]
+    }
+}
+
 /// Which simulation produced a [`Response`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -366,49 +412,13 @@ pub struct Response {
 }
 
 impl Response {
-    /// Write the time history as CSV with a header that carries the units.
+    /// Write the time history as CSV with a header that carries the units
+    /// ([`HISTORY_COLUMNS`], every value `{:.9e}`).
     pub fn to_csv<W: std::io::Write>(&self, w: W) -> Result<(), csv::Error> {
         let mut wr = csv::Writer::from_writer(w);
-        wr.write_record([
-            "t [s]",
-            "x [m]",
-            "y [m]",
-            "vx [m/s]",
-            "vy [m/s]",
-            "ax [g]",
-            "ay [g]",
-            "reading_cg [g]",
-            "phi [rad]",
-            "omega [rad/s]",
-            "alpha [rad/s^2]",
-            "approach_top [m]",
-            "approach_bottom [m]",
-            "crush_top [m]",
-            "crush_bottom [m]",
-            "force_top [N]",
-            "force_bottom [N]",
-        ])?;
+        wr.write_record(HISTORY_COLUMNS)?;
         for r in &self.history {
-            let vals = [
-                r.t,
-                r.x,
-                r.y,
-                r.vx,
-                r.vy,
-                r.ax_g,
-                r.ay_g,
-                r.reading_g,
-                r.phi,
-                r.omega,
-                r.alpha,
-                r.approach[0],
-                r.approach[1],
-                r.crush[0],
-                r.crush[1],
-                r.force[0],
-                r.force[1],
-            ];
-            wr.write_record(vals.iter().map(|v| format!("{v:.9e}")))?;
+            wr.write_record(r.values().iter().map(|v| format!("{v:.9e}")))?;
         }
         wr.flush()?;
         Ok(())

@@ -178,50 +178,8 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
 /// the model does not track (the paper model's far limiter) is an empty field, never NaN; a
 /// column with no value at all is left out.
 pub fn history_csv(r: &Response) -> String {
-    let headers = [
-        "t [s]",
-        "x [m]",
-        "y [m]",
-        "vx [m/s]",
-        "vy [m/s]",
-        "ax [g]",
-        "ay [g]",
-        "reading_cg [g]",
-        "phi [rad]",
-        "omega [rad/s]",
-        "alpha [rad/s^2]",
-        "approach_top [m]",
-        "approach_bottom [m]",
-        "crush_top [m]",
-        "crush_bottom [m]",
-        "force_top [N]",
-        "force_bottom [N]",
-    ];
-    let rows: Vec<[f64; 17]> = r
-        .history
-        .iter()
-        .map(|h| {
-            [
-                h.t,
-                h.x,
-                h.y,
-                h.vx,
-                h.vy,
-                h.ax_g,
-                h.ay_g,
-                h.reading_g,
-                h.phi,
-                h.omega,
-                h.alpha,
-                h.approach[0],
-                h.approach[1],
-                h.crush[0],
-                h.crush[1],
-                h.force[0],
-                h.force[1],
-            ]
-        })
-        .collect();
+    let headers = crate::dynamics::HISTORY_COLUMNS;
+    let rows: Vec<[f64; 17]> = r.history.iter().map(|h| h.values()).collect();
     let keep: Vec<usize> = (0..headers.len())
         .filter(|&k| rows.iter().any(|row| row[k].is_finite()))
         .collect();
