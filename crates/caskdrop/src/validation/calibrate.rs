@@ -713,8 +713,9 @@ impl CalibrationReport {
     pub fn params_table(&self, u: UnitSystem) -> Table {
         let mut t = Table::new(
             format!(
-                "caskdrop calibrate: {} parameters fitted to cases {} (weights decel {}, crush {}, duration {})",
+                "caskdrop calibrate: {} parameter{} fitted to cases {} (weights decel {}, crush {}, duration {})",
                 self.params.len(),
+                if self.params.len() == 1 { "" } else { "s" },
                 self.cases.join(", "),
                 self.weights.decel,
                 self.weights.crush,
