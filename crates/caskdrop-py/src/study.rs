@@ -7,7 +7,7 @@ use crate::deck::{to_py, PyDeck};
 use crate::errors;
 use crate::options::drop_options;
 use caskdrop::design::cases::zone_names;
-use caskdrop::design::monte_carlo::{stats, wilson, Exceedance, Stats, Z95};
+use caskdrop::design::monte_carlo::Stats;
 use caskdrop::design::study::ImpactResult;
 use caskdrop::design::tables::{governing_table, monte_carlo_tables, tolerance_table};
 use caskdrop::design::{check_step, Envelope, McResult, McSample, Study};
@@ -240,52 +240,6 @@ fn samples_from(c: &Cols) -> PyResult<Vec<McSample>> {
         .collect()
 }
 
-/// The study's result from its samples, computed as [`Study::monte_carlo`] computes it (the
-/// statistics and the exceedance counts over the samples in index order); the Python tests check
-/// that the two agree bit for bit.
-fn mc_result(study: &Study, seed: u64, samples: Vec<McSample>) -> McResult {
-    let n = samples.len();
-    let limit = study.package.acceptance.peak_g;
-    let col = |f: &dyn Fn(&McSample) -> f64| samples.iter().map(f).collect::<Vec<f64>>();
-    let over = samples
-        .iter()
-        .filter(|s| s.error.is_some() || s.peak_g > limit)
-        .count();
-    let bottom = samples
-        .iter()
-        .filter(|s| s.error.is_some() || s.bottoming)
-        .count();
-    let exceed = |limit: String, count: usize| {
-        let (lo, hi) = wilson(count, n, Z95);
-        Exceedance {
-            limit,
-            count,
-            n,
-            p: if n > 0 {
-                count as f64 / n as f64
-            } else {
-                f64::NAN
-            },
-            lo,
-            hi,
-        }
-    };
-    McResult {
-        seed,
-        peak_g: stats(&col(&|s| s.peak_g)),
-        crush: stats(&col(&|s| s.crush)),
-        crush_ratio: stats(&col(&|s| s.crush_ratio)),
-        exceedance: vec![
-            exceed(format!("peak g > {limit:.1} g"), over),
-            exceed(
-                "bottoming (crush reaches the available crush)".into(),
-                bottom,
-            ),
-        ],
-        samples,
-    }
-}
-
 /// A Monte Carlo result as Python data.
 fn mc_to_py<'py>(py: Python<'py>, s: &Study, r: &McResult) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -482,7 +436,7 @@ impl PyStudy {
             )));
         }
         let s = &self.study;
-        let r = py.detach(|| mc_result(s, seed, v));
+        let r = py.detach(|| s.result_from_samples(seed, v));
         mc_to_py(py, s, &r)
     }
 }

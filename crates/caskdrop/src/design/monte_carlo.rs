@@ -253,9 +253,10 @@ impl Study {
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<McResult, DesignError> {
         if n == 0 {
-            return Err(DesignError::Spec("--samples must be at least 1".into()));
+            return Err(DesignError::Spec(
+                "the number of Monte Carlo samples must be at least 1".into(),
+            ));
         }
-        let limit = self.package.acceptance.peak_g;
         let samples: Vec<McSample> = (0..n as u64)
             .into_par_iter()
             .map(|i| {
@@ -264,6 +265,16 @@ impl Study {
                 s
             })
             .collect();
+        Ok(self.result_from_samples(seed, samples))
+    }
+
+    /// The study's result from samples already drawn (any index order of a full set is the
+    /// caller's to keep; the statistics and exceedance counts follow the order given): what
+    /// [`Study::monte_carlo`] returns, so that a study split across workers and merged in index
+    /// order gives the single run's result bit for bit. A failed drop counts as exceeding.
+    pub fn result_from_samples(&self, seed: u64, samples: Vec<McSample>) -> McResult {
+        let n = samples.len();
+        let limit = self.package.acceptance.peak_g;
         let col = |f: &dyn Fn(&McSample) -> f64| samples.iter().map(f).collect::<Vec<f64>>();
         let over = samples
             .iter()
@@ -273,7 +284,7 @@ impl Study {
             .iter()
             .filter(|s| s.error.is_some() || s.bottoming)
             .count();
-        Ok(McResult {
+        McResult {
             seed,
             peak_g: stats(&col(&|s| s.peak_g)),
             crush: stats(&col(&|s| s.crush)),
@@ -287,7 +298,7 @@ impl Study {
                 ),
             ],
             samples,
-        })
+        }
     }
 
     /// Sample `index` of the study under `seed` (a pure function of both).
