@@ -32,7 +32,7 @@ fn rust_files(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// The top-level module a file belongs to (`design` for src/design/study.rs, `deck` for
-/// src/deck.rs); None for lib.rs.
+/// src/deck/zones.rs); None for lib.rs.
 fn top_module(file: &Path) -> Option<String> {
     let rel = file.strip_prefix(src_dir()).ok()?;
     let first = rel.components().next()?.as_os_str().to_str()?.to_string();
