@@ -4,6 +4,7 @@
 use super::range::TEMPERATURE;
 use super::raw::{F, S};
 use super::{a_type, read_deck_file, toml_error, Ctx, DeckError, HISTAR100_NAME, HISTAR100_TOML};
+use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
 use crate::units::{parse_quantity, Quantity};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -63,10 +64,7 @@ pub fn parse_design(src: &str, file: &str) -> Result<crate::design::DesignSpec, 
 }
 
 /// The `[design]` table, and where each `zone_factors` list is (zone name, offset).
-pub(super) fn design_spec(
-    ctx: &Ctx,
-) -> Result<(crate::design::DesignSpec, Vec<(String, usize)>), DeckError> {
-    use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
+pub(super) fn design_spec(ctx: &Ctx) -> Result<(DesignSpec, Vec<(String, usize)>), DeckError> {
     let raw: RawDesignDeck = toml::from_str(ctx.src).map_err(|e| toml_error(ctx, &e))?;
     let mut spec = DesignSpec::default();
     let Some(d) = raw.design else {
@@ -74,75 +72,108 @@ pub(super) fn design_spec(
     };
     let table_at = d.span().start;
     let d = d.into_inner();
-    let factors = |v: &Spanned<Vec<F>>, field: &str| -> Result<Vec<f64>, DeckError> {
-        if v.get_ref().is_empty() {
-            return Err(ctx.err(
-                v.span().start,
-                field,
-                None,
-                "the list is empty; expected factors such as [0.9, 1.0, 1.1]",
-            ));
-        }
-        v.get_ref()
-            .iter()
-            .enumerate()
-            .map(|(i, x)| {
-                ctx.num(
-                    x,
-                    0.0,
-                    100.0,
-                    false,
-                    &format!("{field}[{i}]"),
-                    "a positive factor on the nominal value (1 = nominal)",
-                )
-            })
-            .collect()
-    };
     if let Some(v) = &d.crush_factors {
-        spec.crush_factors = factors(v, "design.crush_factors")?;
+        spec.crush_factors = factors(ctx, v, "design.crush_factors")?;
     }
     if let Some(v) = &d.weight_factors {
-        spec.weight_factors = factors(v, "design.weight_factors")?;
+        spec.weight_factors = factors(ctx, v, "design.weight_factors")?;
     }
     if let Some(ts) = &d.temperatures {
-        if ts.get_ref().is_empty() {
-            return Err(ctx.err(
-                ts.span().start,
-                "design.temperatures",
-                None,
-                "the list is empty; expected temperatures such as [\"-29 C\", \"21 C\", \"38 C\"]",
-            ));
-        }
-        spec.temperatures = ts
-            .get_ref()
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                ctx.q_in(
-                    t,
-                    Quantity::Temperature,
-                    &TEMPERATURE,
-                    &format!("design.temperatures[{i}]"),
-                )
-            })
-            .collect::<Result<_, _>>()?;
+        spec.temperatures = temperatures(ctx, ts)?;
     }
     if let Some(a) = &d.ambient {
         spec.ambient = ctx.q_in(a, Quantity::Temperature, &TEMPERATURE, "design.ambient")?;
     }
     if let Some(z) = &d.zones {
-        spec.coupling = match z.get_ref().as_str() {
-            "together" => ZoneCoupling::Together,
-            "independent" => ZoneCoupling::Independent,
-            other => {
-                return Err(ctx.err(z.span().start, "design.zones", Some(format!("\"{other}\"")), "expected \"together\" (zones soft or stiff together) or \"independent\" (every combination)"))
-            }
-        };
+        spec.coupling = coupling(ctx, z)?;
     }
+    let zone_at = zone_factors(ctx, &d.zone_factors, &mut spec)?;
+    if let Some(mc) = &d.monte_carlo {
+        monte_carlo(ctx, mc.get_ref(), &mut spec)?;
+    }
+    // every check of DesignSpec::validate is made above at its key; this is a backstop
+    spec.validate()
+        .map_err(|e| ctx.err(table_at, "design", None, e.to_string()))?;
+    Ok((spec, zone_at))
+}
+
+/// A list of factors on a nominal value (`field`, e.g. `design.crush_factors`): not empty, each
+/// in (0, 100).
+fn factors(ctx: &Ctx, v: &Spanned<Vec<F>>, field: &str) -> Result<Vec<f64>, DeckError> {
+    if v.get_ref().is_empty() {
+        return Err(ctx.err(
+            v.span().start,
+            field,
+            None,
+            "the list is empty; expected factors such as [0.9, 1.0, 1.1]",
+        ));
+    }
+    v.get_ref()
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            ctx.num(
+                x,
+                0.0,
+                100.0,
+                false,
+                &format!("{field}[{i}]"),
+                "a positive factor on the nominal value (1 = nominal)",
+            )
+        })
+        .collect()
+}
+
+/// `design.temperatures`: the service temperatures (K), not empty.
+fn temperatures(ctx: &Ctx, ts: &Spanned<Vec<S>>) -> Result<Vec<f64>, DeckError> {
+    if ts.get_ref().is_empty() {
+        return Err(ctx.err(
+            ts.span().start,
+            "design.temperatures",
+            None,
+            "the list is empty; expected temperatures such as [\"-29 C\", \"21 C\", \"38 C\"]",
+        ));
+    }
+    ts.get_ref()
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            ctx.q_in(
+                t,
+                Quantity::Temperature,
+                &TEMPERATURE,
+                &format!("design.temperatures[{i}]"),
+            )
+        })
+        .collect()
+}
+
+/// `design.zones = "together" | "independent"`: how the zone factors combine.
+fn coupling(ctx: &Ctx, z: &S) -> Result<ZoneCoupling, DeckError> {
+    match z.get_ref().as_str() {
+        "together" => Ok(ZoneCoupling::Together),
+        "independent" => Ok(ZoneCoupling::Independent),
+        other => Err(ctx.err(
+            z.span().start,
+            "design.zones",
+            Some(format!("\"{other}\"")),
+            "expected \"together\" (zones soft or stiff together) or \"independent\" (every combination)",
+        )),
+    }
+}
+
+/// `design.zone_factors.NAME`: each zone's own factors, into `spec` (with zones "together", as
+/// many as `crush_factors`); where each list is (zone name, offset), for the check that the
+/// zone exists.
+fn zone_factors(
+    ctx: &Ctx,
+    raw: &BTreeMap<String, Spanned<Vec<F>>>,
+    spec: &mut DesignSpec,
+) -> Result<Vec<(String, usize)>, DeckError> {
     let mut zone_at = Vec::new();
-    for (name, v) in &d.zone_factors {
+    for (name, v) in raw {
         let field = format!("design.zone_factors.{name}");
-        let fs = factors(v, &field)?;
+        let fs = factors(ctx, v, &field)?;
         if spec.coupling == ZoneCoupling::Together && fs.len() != spec.crush_factors.len() {
             return Err(ctx.err(
                 v.span().start,
@@ -161,23 +192,23 @@ pub(super) fn design_spec(
             factors: fs,
         });
     }
-    if let Some(mc) = &d.monte_carlo {
-        let m = mc.get_ref();
-        if let Some(x) = &m.crush {
-            spec.monte_carlo.crush = dist(ctx, x, "design.monte_carlo.crush", None)?;
-        }
-        if let Some(x) = &m.weight {
-            spec.monte_carlo.weight = dist(ctx, x, "design.monte_carlo.weight", None)?;
-        }
-        if let Some(x) = &m.theta {
-            spec.monte_carlo.theta_deg =
-                dist(ctx, x, "design.monte_carlo.theta", Some(Quantity::Angle))?;
-        }
+    Ok(zone_at)
+}
+
+/// `[design.monte_carlo]`: the distributions of the crush and weight factors and of the drop
+/// angle, into `spec`.
+fn monte_carlo(ctx: &Ctx, m: &RawMonteCarlo, spec: &mut DesignSpec) -> Result<(), DeckError> {
+    if let Some(x) = &m.crush {
+        spec.monte_carlo.crush = dist(ctx, x, "design.monte_carlo.crush", None)?;
     }
-    // every check of DesignSpec::validate is made above at its key; this is a backstop
-    spec.validate()
-        .map_err(|e| ctx.err(table_at, "design", None, e.to_string()))?;
-    Ok((spec, zone_at))
+    if let Some(x) = &m.weight {
+        spec.monte_carlo.weight = dist(ctx, x, "design.monte_carlo.weight", None)?;
+    }
+    if let Some(x) = &m.theta {
+        spec.monte_carlo.theta_deg =
+            dist(ctx, x, "design.monte_carlo.theta", Some(Quantity::Angle))?;
+    }
+    Ok(())
 }
 
 /// A distribution: { dist = "normal", mean, sd, min, max }, { dist = "uniform", min, max } or

@@ -4,9 +4,9 @@
 
 use super::csv::coupon;
 use super::range::{TEMPERATURE, VELOCITY, Z_MAX};
-use super::raw::{RawMaterial, F};
+use super::raw::{RawDynamic, RawMaterial, Row, F, S};
 use super::{Ctx, DeckError};
-use crate::material::{DynamicLaw, Material, PressureLaw};
+use crate::material::{DynamicLaw, Material, MaterialPreset, PressureLaw};
 use crate::units::Quantity;
 use toml::Spanned;
 
@@ -19,11 +19,41 @@ pub(super) fn material(
 ) -> Result<Material, DeckError> {
     let at = |n: &str| format!("materials.{name}.{n}");
     let r = m.get_ref();
-    let preset = match &r.preset {
-        Some(ps) => Some(crate::material::preset(ps.get_ref()).ok_or_else(|| {
+    let preset = preset(ctx, r.preset.as_ref(), &at("preset"))?;
+    let law = pressure_law(ctx, name, m, preset)?;
+    let transverse_ratio = ctx.num(
+        &r.transverse_ratio,
+        0.0,
+        1.0,
+        true,
+        &at("transverse_ratio"),
+        "the transverse over axial crush strength of uniaxial honeycomb",
+    )?;
+    let dynamic = dynamic_law(ctx, name, &r.dynamic, v0)?;
+    let temperature_factor = temperature_factors(ctx, name, &r.temperature)?;
+    Ok(Material {
+        name: name.to_string(),
+        law,
+        transverse_ratio,
+        dynamic,
+        temperature_factor,
+        preset,
+    })
+}
+
+/// `preset = "NAME"`: one of the material presets ([`crate::material::PRESETS`]).
+fn preset(
+    ctx: &Ctx,
+    ps: Option<&S>,
+    field: &str,
+) -> Result<Option<&'static MaterialPreset>, DeckError> {
+    let Some(ps) = ps else { return Ok(None) };
+    crate::material::preset(ps.get_ref())
+        .map(Some)
+        .ok_or_else(|| {
             ctx.err(
                 ps.span().start,
-                &at("preset"),
+                field,
                 Some(format!("\"{}\"", ps.get_ref())),
                 format!(
                     "unknown material preset; expected one of {}",
@@ -34,9 +64,20 @@ pub(super) fn material(
                         .join(", ")
                 ),
             )
-        })?),
-        None => None,
-    };
+        })
+}
+
+/// The pressure-strain law p(eps) / p_c (paper section 3): a coupon curve
+/// (`coupon = "FILE.csv"`), or the analytic law of `lockup_strain` (the preset's unless given),
+/// `elastic_strain` and `lockup_stiffness`; not both.
+fn pressure_law(
+    ctx: &Ctx,
+    name: &str,
+    m: &Spanned<RawMaterial>,
+    preset: Option<&'static MaterialPreset>,
+) -> Result<PressureLaw, DeckError> {
+    let at = |n: &str| format!("materials.{name}.{n}");
+    let r = m.get_ref();
     // the preset's lock-up strain unless the deck gives its own
     let preset_lockup = preset.map(|p| Spanned::new(m.span(), p.lockup_strain));
     let lockup_given = r.lockup_strain.as_ref().or(if r.coupon.is_none() {
@@ -86,15 +127,19 @@ pub(super) fn material(
             ))
         }
     };
-    let transverse_ratio = ctx.num(
-        &r.transverse_ratio,
-        0.0,
-        1.0,
-        true,
-        &at("transverse_ratio"),
-        "the transverse over axial crush strength of uniaxial honeycomb",
-    )?;
-    let d = r.dynamic.get_ref();
+    Ok(law)
+}
+
+/// `dynamic = {...}`: the dynamic multiplier z of the crush strength (paper section 6), linear
+/// z = a + b v, a constant, or a table of z against the crush velocity; exactly one of them.
+fn dynamic_law(
+    ctx: &Ctx,
+    name: &str,
+    dynamic: &Spanned<RawDynamic>,
+    v0: f64,
+) -> Result<DynamicLaw, DeckError> {
+    let at = |n: &str| format!("materials.{name}.{n}");
+    let d = dynamic.get_ref();
     if let (Some(b), None) = (&d.b, &d.a) {
         return Err(ctx.err(
             b.span().start,
@@ -104,72 +149,109 @@ pub(super) fn material(
         ));
     }
     let dynamic = match (&d.a, &d.constant, &d.table) {
-        (Some(a), None, None) => {
-            let a = ctx.num(a, 0.0, 100.0, false, &at("dynamic.a"), "the intercept a of z = a + b v")?;
-            let b = match &d.b {
-                Some(bs) => {
-                    let b = ctx.q(bs, Quantity::InverseVelocity, &at("dynamic.b"))?;
-                    let shown = Some(format!("\"{}\"", bs.get_ref()));
-                    if b < 0.0 {
-                        return Err(ctx.err(bs.span().start, &at("dynamic.b"), shown, "the slope b of z = a + b v must not be negative; expected an inverse velocity >= 0, e.g. \"0.01 s/m\""));
-                    }
-                    if a + b * v0 >= Z_MAX {
-                        return Err(ctx.err(
-                            bs.span().start,
-                            &at("dynamic.b"),
-                            shown,
-                            format!(
-                                "z = a + b v at the impact speed V0 = {v0:.4} m/s is {:.4e}, not below {Z_MAX} (the range (0, {Z_MAX}) of every dynamic multiplier in the deck); expected an inverse velocity >= 0 and below (100 - a) / V0 = {:.4} s/m, e.g. \"0.01 s/m\"",
-                                a + b * v0,
-                                (Z_MAX - a) / v0
-                            ),
-                        ));
-                    }
-                    b
-                }
-                None => 0.0,
-            };
-            DynamicLaw::Linear { a, b }
-        }
+        (Some(a), None, None) => linear_law(ctx, name, a, d.b.as_ref(), v0)?,
         (None, Some(c), None) => DynamicLaw::Constant(ctx.num(c, 0.0, 100.0, false, &at("dynamic.constant"), "a constant dynamic multiplier z")?),
-        (None, None, Some(t)) => {
-            let mut vs = Vec::new();
-            let mut zs = Vec::new();
-            for (i, row) in t.get_ref().iter().enumerate() {
-                let fi = |k: usize| at(&format!("dynamic.table[{i}][{k}]"));
-                let (v, z) = ctx.two(row, &at(&format!("dynamic.table[{i}]")), "a row [velocity, z], e.g. [\"15 m/s\", 1.2]")?;
-                let (v, z) = (ctx.string(v, Quantity::Velocity, &fi(0))?, ctx.number(z, &fi(1), "a dynamic multiplier z")?);
-                let vv = ctx.q(&v, Quantity::Velocity, &fi(0))?;
-                if vv >= 0.0 {
-                    ctx.within(&v, vv, Quantity::Velocity, &VELOCITY, &fi(0))?;
-                }
-                let zz = ctx.num(&z, 0.0, 100.0, false, &fi(1), "a dynamic multiplier z")?;
-                if vs.last().is_some_and(|&p: &f64| vv <= p) || (i == 0 && vv < 0.0) {
-                    let why = match vs.last() {
-                        Some(p) => format!("{vv} m/s is not above the previous row's {p} m/s"),
-                        None => format!("{vv} m/s is negative"),
-                    };
-                    return Err(ctx.err(v.span().start, &fi(0), Some(format!("\"{}\"", v.get_ref())), format!("{why}; expected a velocity, the velocities starting at >= 0 and increasing strictly")));
-                }
-                vs.push(vv);
-                zs.push(zz);
-            }
-            if vs.is_empty() {
-                return Err(ctx.err(t.span().start, &at("dynamic.table"), None, "the table is empty; expected rows [velocity, z], e.g. table = [[\"0 m/s\", 1.0], [\"15 m/s\", 1.2]]"));
-            }
-            DynamicLaw::Table(vs.into_iter().zip(zs).collect())
-        }
+        (None, None, Some(t)) => dynamic_table(ctx, name, t)?,
         _ => {
             return Err(ctx.err(
-                r.dynamic.span().start,
+                dynamic.span().start,
                 &at("dynamic"),
                 None,
                 "give exactly one of: { a = 1.0, b = \"0.01 s/m\" } (z = a + b v), { constant = 1.1 }, or { table = [[\"0 m/s\", 1.0], [\"15 m/s\", 1.2]] }",
             ))
         }
     };
+    Ok(dynamic)
+}
+
+/// z = a + b v: a in (0, 100), b >= 0 (s/m, 0 when not given), and z below [`Z_MAX`] at the
+/// impact speed `v0`.
+fn linear_law(
+    ctx: &Ctx,
+    name: &str,
+    a: &F,
+    b: Option<&S>,
+    v0: f64,
+) -> Result<DynamicLaw, DeckError> {
+    let at = |n: &str| format!("materials.{name}.{n}");
+    let a = ctx.num(
+        a,
+        0.0,
+        100.0,
+        false,
+        &at("dynamic.a"),
+        "the intercept a of z = a + b v",
+    )?;
+    let b = match b {
+        Some(bs) => {
+            let b = ctx.q(bs, Quantity::InverseVelocity, &at("dynamic.b"))?;
+            let shown = Some(format!("\"{}\"", bs.get_ref()));
+            if b < 0.0 {
+                return Err(ctx.err(bs.span().start, &at("dynamic.b"), shown, "the slope b of z = a + b v must not be negative; expected an inverse velocity >= 0, e.g. \"0.01 s/m\""));
+            }
+            if a + b * v0 >= Z_MAX {
+                return Err(ctx.err(
+                    bs.span().start,
+                    &at("dynamic.b"),
+                    shown,
+                    format!(
+                        "z = a + b v at the impact speed V0 = {v0:.4} m/s is {:.4e}, not below {Z_MAX} (the range (0, {Z_MAX}) of every dynamic multiplier in the deck); expected an inverse velocity >= 0 and below (100 - a) / V0 = {:.4} s/m, e.g. \"0.01 s/m\"",
+                        a + b * v0,
+                        (Z_MAX - a) / v0
+                    ),
+                ));
+            }
+            b
+        }
+        None => 0.0,
+    };
+    Ok(DynamicLaw::Linear { a, b })
+}
+
+/// `dynamic = { table = [[velocity, z], ...] }`: velocities from >= 0 strictly increasing, z in
+/// (0, 100).
+fn dynamic_table(ctx: &Ctx, name: &str, t: &Spanned<Vec<Row>>) -> Result<DynamicLaw, DeckError> {
+    let at = |n: &str| format!("materials.{name}.{n}");
+    let mut vs = Vec::new();
+    let mut zs = Vec::new();
+    for (i, row) in t.get_ref().iter().enumerate() {
+        let fi = |k: usize| at(&format!("dynamic.table[{i}][{k}]"));
+        let (v, z) = ctx.two(
+            row,
+            &at(&format!("dynamic.table[{i}]")),
+            "a row [velocity, z], e.g. [\"15 m/s\", 1.2]",
+        )?;
+        let (v, z) = (
+            ctx.string(v, Quantity::Velocity, &fi(0))?,
+            ctx.number(z, &fi(1), "a dynamic multiplier z")?,
+        );
+        let vv = ctx.q(&v, Quantity::Velocity, &fi(0))?;
+        if vv >= 0.0 {
+            ctx.within(&v, vv, Quantity::Velocity, &VELOCITY, &fi(0))?;
+        }
+        let zz = ctx.num(&z, 0.0, 100.0, false, &fi(1), "a dynamic multiplier z")?;
+        if vs.last().is_some_and(|&p: &f64| vv <= p) || (i == 0 && vv < 0.0) {
+            let why = match vs.last() {
+                Some(p) => format!("{vv} m/s is not above the previous row's {p} m/s"),
+                None => format!("{vv} m/s is negative"),
+            };
+            return Err(ctx.err(v.span().start, &fi(0), Some(format!("\"{}\"", v.get_ref())), format!("{why}; expected a velocity, the velocities starting at >= 0 and increasing strictly")));
+        }
+        vs.push(vv);
+        zs.push(zz);
+    }
+    if vs.is_empty() {
+        return Err(ctx.err(t.span().start, &at("dynamic.table"), None, "the table is empty; expected rows [velocity, z], e.g. table = [[\"0 m/s\", 1.0], [\"15 m/s\", 1.2]]"));
+    }
+    Ok(DynamicLaw::Table(vs.into_iter().zip(zs).collect()))
+}
+
+/// `temperature = [[T, factor], ...]`: the crush-strength factor against temperature,
+/// temperatures strictly increasing.
+fn temperature_factors(ctx: &Ctx, name: &str, rows: &[Row]) -> Result<Vec<(f64, f64)>, DeckError> {
+    let at = |n: &str| format!("materials.{name}.{n}");
     let mut temperature_factor = Vec::new();
-    for (i, row) in r.temperature.iter().enumerate() {
+    for (i, row) in rows.iter().enumerate() {
         let fi = |k: usize| at(&format!("temperature[{i}][{k}]"));
         let (t, f) = ctx.two(
             row,
@@ -200,14 +282,7 @@ pub(super) fn material(
         }
         temperature_factor.push((tk, ff));
     }
-    Ok(Material {
-        name: name.to_string(),
-        law,
-        transverse_ratio,
-        dynamic,
-        temperature_factor,
-        preset,
-    })
+    Ok(temperature_factor)
 }
 
 /// The material of a zone that overrides its material's lock-up strain (`lockup_strain` in a

@@ -2,17 +2,23 @@
 //! inertia or its parts, drop height, the two limiters and their checks against the package),
 //! and the profiles of solids of revolution that the overpack, envelopes and backbones are.
 
-use super::limiter::{limiter, strain_measure, Loads};
+use super::limiter::{
+    both_limiters, limiter_tables, strain_measure, LimiterTables, Loads, Surroundings,
+};
 use super::material::material;
 use super::range::{COORDINATE, DROP_HEIGHT, MIN_SIZE, PACKAGE_MASS, PART_MASS, PEAK_G};
-use super::raw::{Profile, RawDeck, RawInertiaPart, S};
+use super::raw::{Profile, RawDeck, RawInertiaPart, RawMaterial, RawPackage, S};
 use super::{check_name, Ctx, DeckError};
 use crate::geometry::solid::ProfileError;
 use crate::geometry::SolidOfRevolution;
-use crate::package::{Acceptance, End, Package};
+use crate::material::Material;
+use crate::package::{Acceptance, Limiter, Package};
 use crate::units::{Quantity, G0};
+use std::collections::BTreeMap;
 use toml::Spanned;
 
+/// The package of a deck as written, every value in SI and checked. The checks run in this
+/// order, section by section, and the first one that fails is the error.
 pub(super) fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     let rp = raw.package.get_ref();
     let mass = ctx.pos_in(&rp.mass, Quantity::Mass, &PACKAGE_MASS, "package.mass")?;
@@ -23,27 +29,9 @@ pub(super) fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
         &DROP_HEIGHT,
         "package.drop_height",
     )?;
+    // the impact speed V0 = sqrt(2 g h), the bound of the dynamic multipliers z = a + b V0
     let v0 = (2.0 * G0 * drop_height).sqrt();
-    let inertia = match (&rp.inertia, rp.inertia_parts.is_empty()) {
-        (Some(i), true) => ctx.pos(i, Quantity::Inertia, "package.inertia")?,
-        (None, false) => inertia_from_parts(ctx, &rp.inertia_parts, cg)?,
-        (Some(i), false) => {
-            return Err(ctx.err(
-                i.span().start,
-                "package.inertia",
-                Some(format!("\"{}\"", i.get_ref())),
-                "give either `inertia` or `inertia_parts`, not both",
-            ))
-        }
-        (None, true) => {
-            return Err(ctx.err(
-                raw.package.span().start,
-                "package.inertia",
-                None,
-                "missing: give the transverse mass moment of inertia about the CG, e.g. inertia = \"1.443e9 lb in^2\", or [[package.inertia_parts]]",
-            ))
-        }
-    };
+    let inertia = inertia(ctx, &raw.package, cg)?;
     let peak_g = ctx.pos_in(
         &raw.acceptance.get_ref().peak_g,
         Quantity::Acceleration,
@@ -52,227 +40,25 @@ pub(super) fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     )? / G0;
 
     let overpack = solid(ctx, &raw.overpack.get_ref().profile, "overpack.profile")?;
-
     let overpack_at = raw.overpack.get_ref().profile.span().start;
-    let (x0, x1) = overpack.s_range();
-    if cg < x0 || cg > x1 {
-        return Err(ctx.err(
-            rp.cg.span().start,
-            "package.cg",
-            Some(format!("\"{}\"", rp.cg.get_ref())),
-            format!(
-                "the CG must lie within the overpack's length, x from {x0:.4} m to {x1:.4} m (same datum as overpack.profile); expected a length"
-            ),
-        ));
-    }
+    check_cg_within(ctx, &rp.cg, cg, &overpack)?;
 
-    let mut names: Vec<String> = Vec::new();
-    let mut materials = Vec::new();
-    for (name, m) in &raw.materials {
-        check_name(
-            ctx,
-            name,
-            m.span().start,
-            &format!("materials.{name}"),
-            "material",
-        )?;
-        materials.push(material(ctx, name, m, v0)?);
-        names.push(name.clone());
-    }
+    let (names, mut materials) = materials(ctx, &raw.materials, v0)?;
 
-    let loads = Loads { mass, peak_g };
-    let lims = &raw.limiters;
-    let (top_sp, bottom_sp) = match (&lims.top, &lims.bottom) {
-        (Some(t), Some(b)) => (t, b),
-        (t, b) => {
-            let (missing, other) = if t.is_none() {
-                ("top", b.as_ref())
-            } else {
-                ("bottom", t.as_ref())
-            };
-            return Err(ctx.err(
-                other.map_or(0, |o| o.span().start),
-                &format!("limiters.{missing}"),
-                None,
-                format!(
-                    "missing table [limiters.{missing}]; expected a [limiters.top] and a [limiters.bottom] table (the bottom may be same_as = \"top\")"
-                ),
-            ));
-        }
-    };
-    let top_raw = top_sp.get_ref();
-    let top_at = top_sp.span().start;
-    let top = limiter(
-        ctx,
-        top_raw,
-        top_at,
-        End::Top,
-        &loads,
-        &names,
-        &mut materials,
-        &overpack,
+    let around = Surroundings {
+        loads: Loads { mass, peak_g },
+        names: &names,
+        overpack: &overpack,
         overpack_at,
-        "limiters.top",
-    )?;
-    if let Some(same) = &top_raw.same_as {
-        return Err(ctx.err(
-            same.span().start,
-            "limiters.top.same_as",
-            Some(format!("\"{}\"", same.get_ref())),
-            "only the bottom limiter may be same_as = \"top\"; describe the top limiter in full",
-        ));
-    }
-    let bottom_raw = bottom_sp.get_ref();
-    if let Some(same) = &bottom_raw.same_as {
-        let b = bottom_raw;
-        let others = [
-            ("mass", b.mass.is_some()),
-            ("centroid", b.centroid.is_some()),
-            ("unloading_stiffness", b.unloading_stiffness.is_some()),
-            ("envelope", b.envelope.is_some()),
-            ("backbone", b.backbone.is_some()),
-            ("zones", b.zones.is_some()),
-            ("attachment", b.attachment.is_some()),
-            ("fd_curve", b.fd_curve.is_some()),
-            ("fd_material", b.fd_material.is_some()),
-        ];
-        let given: Vec<&str> = others.iter().filter(|(_, g)| *g).map(|(n, _)| *n).collect();
-        if !given.is_empty() {
-            return Err(ctx.err(
-                same.span().start,
-                "limiters.bottom.same_as",
-                Some(format!("\"{}\"", same.get_ref())),
-                format!(
-                    "same_as = \"top\" copies the whole top limiter, but [limiters.bottom] also gives {}; remove same_as and describe the bottom limiter in full, or remove those fields",
-                    given.join(", ")
-                ),
-            ));
-        }
-    }
-    let bottom = match &bottom_raw.same_as {
-        Some(same) => {
-            if same.get_ref() != "top" {
-                return Err(ctx.err(
-                    same.span().start,
-                    "limiters.bottom.same_as",
-                    Some(format!("\"{}\"", same.get_ref())),
-                    "expected \"top\" (the bottom limiter may copy the top one)",
-                ));
-            }
-            limiter(
-                ctx,
-                top_raw,
-                top_at,
-                End::Bottom,
-                &loads,
-                &names,
-                &mut materials,
-                &overpack,
-                overpack_at,
-                "limiters.bottom (same as top)",
-            )?
-        }
-        None => limiter(
-            ctx,
-            bottom_raw,
-            bottom_sp.span().start,
-            End::Bottom,
-            &loads,
-            &names,
-            &mut materials,
-            &overpack,
-            overpack_at,
-            "limiters.bottom",
-        )?,
     };
+    let tables = limiter_tables(ctx, &raw.limiters)?;
+    let [mut top, mut bottom] = both_limiters(ctx, tables, &around, &mut materials)?;
     let strain = strain_measure(ctx, raw.crush.as_ref())?;
-    let (mut top, mut bottom) = (top, bottom);
     top.geometry.strain = strain;
     bottom.geometry.strain = strain;
-    let limiter_mass = top.mass + bottom.mass;
-    if limiter_mass >= mass {
-        // point at the heavier limiter's own mass entry
-        let (m, name) = match (&bottom_raw.same_as, &bottom_raw.mass) {
-            (None, Some(bm)) if bottom.mass > top.mass => (Some(bm), "limiters.bottom.mass"),
-            _ => (top_raw.mass.as_ref(), "limiters.top.mass"),
-        };
-        return Err(ctx.err(
-            m.map_or(top_at, |m| m.span().start),
-            name,
-            m.map(|m| format!("\"{}\"", m.get_ref())),
-            format!(
-                "the two limiters weigh {limiter_mass:.0} kg together (top {:.0} kg + bottom {:.0} kg), not less than the package mass {mass:.0} kg; package.mass is the total, limiters included",
-                top.mass, bottom.mass
-            ),
-        ));
-    }
-    // the radius of gyration k = sqrt(I / M): no mass distribution inside the package has k above
-    // the largest distance from the CG to a point of it (each mass m at distance d adds at most
-    // m d^2 to I); below a thousandth of its length the inertia is a typing error (real
-    // packages: k / L about 0.2 to 0.3) and rotations blow up
-    let mut d_max: f64 = 0.0;
-    let (mut x_lo, mut x_hi) = overpack.s_range();
-    let points = overpack.profile.iter().copied().chain(
-        [(&top, 1.0), (&bottom, -1.0)]
-            .into_iter()
-            .flat_map(|(l, sign)| {
-                l.geometry
-                    .envelope
-                    .profile
-                    .iter()
-                    .map(move |&(s, r)| (sign * s, r))
-            }),
-    );
-    for (x, r) in points {
-        d_max = d_max.max((x - cg).hypot(r));
-        x_lo = x_lo.min(x);
-        x_hi = x_hi.max(x);
-    }
-    let k = (inertia / mass).sqrt();
-    let k_min = 1e-3 * (x_hi - x_lo);
-    if !(k.is_finite() && k <= d_max * (1.0 + 1e-9) && k >= k_min) {
-        let (at, field, value, from) = match (&rp.inertia, rp.inertia_parts.first()) {
-            (Some(i), _) => (
-                i.span().start,
-                "package.inertia",
-                Some(format!("\"{}\"", i.get_ref())),
-                String::new(),
-            ),
-            (None, Some(p)) => {
-                let parts: f64 = rp
-                    .inertia_parts
-                    .iter()
-                    .filter_map(|p| ctx.q(&p.get_ref().mass, Quantity::Mass, "").ok())
-                    .sum();
-                (
-                    p.span().start,
-                    "package.inertia_parts",
-                    None,
-                    format!(" (from the parts, whose masses add up to {parts:.4e} kg)"),
-                )
-            }
-            (None, None) => (
-                raw.package.span().start,
-                "package.inertia",
-                None,
-                String::new(),
-            ),
-        };
-        let why = if k < k_min {
-            format!("below a thousandth of the package's overall length {:.4} m: real packages have k of some 0.2 to 0.3 times their length", x_hi - x_lo)
-        } else {
-            format!("more than the largest distance from the CG to any point of the package, {d_max:.4} m, which no distribution of its mass {mass:.4e} kg can give")
-        };
-        return Err(ctx.err(
-            at,
-            field,
-            value,
-            format!(
-                "the inertia {inertia:.4e} kg m^2{from} gives a radius of gyration k = sqrt(I / M) = {k:.4e} m, {why}; expected {}, with k between {k_min:.4e} m and {d_max:.4} m",
-                Quantity::Inertia.expected()
-            ),
-        ));
-    }
+    check_limiter_mass(ctx, tables, [&top, &bottom], mass)?;
+    let (d_max, length) = package_extent(cg, &overpack, [&top, &bottom]);
+    check_gyration(ctx, &raw.package, mass, inertia, d_max, length)?;
     if rp.name.get_ref().trim().is_empty() {
         return Err(ctx.err(
             rp.name.span().start,
@@ -296,9 +82,185 @@ pub(super) fn build(ctx: &Ctx, raw: RawDeck) -> Result<Package, DeckError> {
     })
 }
 
+/// The transverse mass moment of inertia about the CG (kg m^2): `package.inertia` as given, or
+/// from `package.inertia_parts` ([`inertia_from_parts`]); exactly one of the two.
+fn inertia(ctx: &Ctx, package: &Spanned<RawPackage>, cg: f64) -> Result<f64, DeckError> {
+    let rp = package.get_ref();
+    match (&rp.inertia, rp.inertia_parts.is_empty()) {
+        (Some(i), true) => ctx.pos(i, Quantity::Inertia, "package.inertia"),
+        (None, false) => inertia_from_parts(ctx, &rp.inertia_parts, cg),
+        (Some(i), false) => Err(ctx.err(
+            i.span().start,
+            "package.inertia",
+            Some(format!("\"{}\"", i.get_ref())),
+            "give either `inertia` or `inertia_parts`, not both",
+        )),
+        (None, true) => Err(ctx.err(
+            package.span().start,
+            "package.inertia",
+            None,
+            "missing: give the transverse mass moment of inertia about the CG, e.g. inertia = \"1.443e9 lb in^2\", or [[package.inertia_parts]]",
+        )),
+    }
+}
+
+/// The CG (`package.cg`, x in the overpack's datum) lies within the overpack's length.
+fn check_cg_within(
+    ctx: &Ctx,
+    cg_raw: &S,
+    cg: f64,
+    overpack: &SolidOfRevolution,
+) -> Result<(), DeckError> {
+    let (x0, x1) = overpack.s_range();
+    if cg < x0 || cg > x1 {
+        return Err(ctx.err(
+            cg_raw.span().start,
+            "package.cg",
+            Some(format!("\"{}\"", cg_raw.get_ref())),
+            format!(
+                "the CG must lie within the overpack's length, x from {x0:.4} m to {x1:.4} m (same datum as overpack.profile); expected a length"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The `[materials.NAME]` tables in name order: their names and the materials (`v0` the impact
+/// speed, m/s, for the bound on z = a + b v).
+fn materials(
+    ctx: &Ctx,
+    raw: &BTreeMap<String, Spanned<RawMaterial>>,
+    v0: f64,
+) -> Result<(Vec<String>, Vec<Material>), DeckError> {
+    let mut names: Vec<String> = Vec::new();
+    let mut materials = Vec::new();
+    for (name, m) in raw {
+        check_name(
+            ctx,
+            name,
+            m.span().start,
+            &format!("materials.{name}"),
+            "material",
+        )?;
+        materials.push(material(ctx, name, m, v0)?);
+        names.push(name.clone());
+    }
+    Ok((names, materials))
+}
+
+/// The two limiters together weigh less than the package (`package.mass` is the total, limiters
+/// included); the error points at the heavier limiter's own `mass` entry.
+fn check_limiter_mass(
+    ctx: &Ctx,
+    tables: LimiterTables,
+    [top, bottom]: [&Limiter; 2],
+    mass: f64,
+) -> Result<(), DeckError> {
+    let (top_raw, bottom_raw) = (tables.top.get_ref(), tables.bottom.get_ref());
+    let limiter_mass = top.mass + bottom.mass;
+    if limiter_mass < mass {
+        return Ok(());
+    }
+    let (m, name) = match (&bottom_raw.same_as, &bottom_raw.mass) {
+        (None, Some(bm)) if bottom.mass > top.mass => (Some(bm), "limiters.bottom.mass"),
+        _ => (top_raw.mass.as_ref(), "limiters.top.mass"),
+    };
+    Err(ctx.err(
+        m.map_or(tables.top.span().start, |m| m.span().start),
+        name,
+        m.map(|m| format!("\"{}\"", m.get_ref())),
+        format!(
+            "the two limiters weigh {limiter_mass:.0} kg together (top {:.0} kg + bottom {:.0} kg), not less than the package mass {mass:.0} kg; package.mass is the total, limiters included",
+            top.mass, bottom.mass
+        ),
+    ))
+}
+
+/// The package's extent about its CG at x = `cg`: the largest distance d_max from the CG to a
+/// point of the overpack's or a limiter envelope's profile (m), and the overall length along
+/// the axis (m).
+fn package_extent(cg: f64, overpack: &SolidOfRevolution, limiters: [&Limiter; 2]) -> (f64, f64) {
+    let mut d_max: f64 = 0.0;
+    let (mut x_lo, mut x_hi) = overpack.s_range();
+    let points =
+        overpack
+            .profile
+            .iter()
+            .copied()
+            .chain(limiters.into_iter().zip([1.0, -1.0]).flat_map(|(l, sign)| {
+                l.geometry
+                    .envelope
+                    .profile
+                    .iter()
+                    .map(move |&(s, r)| (sign * s, r))
+            }));
+    for (x, r) in points {
+        d_max = d_max.max((x - cg).hypot(r));
+        x_lo = x_lo.min(x);
+        x_hi = x_hi.max(x);
+    }
+    (d_max, x_hi - x_lo)
+}
+
+/// The radius of gyration k = sqrt(I / M) is physical: no mass distribution inside the package
+/// has k above the largest distance `d_max` from the CG to a point of it (each mass m at
+/// distance d adds at most m d^2 to I); below a thousandth of its `length` the inertia is a
+/// typing error (real packages: k / L about 0.2 to 0.3) and rotations blow up.
+fn check_gyration(
+    ctx: &Ctx,
+    package: &Spanned<RawPackage>,
+    mass: f64,
+    inertia: f64,
+    d_max: f64,
+    length: f64,
+) -> Result<(), DeckError> {
+    let rp = package.get_ref();
+    let k = (inertia / mass).sqrt();
+    let k_min = 1e-3 * length;
+    if k.is_finite() && k <= d_max * (1.0 + 1e-9) && k >= k_min {
+        return Ok(());
+    }
+    let (at, field, value, from) = match (&rp.inertia, rp.inertia_parts.first()) {
+        (Some(i), _) => (
+            i.span().start,
+            "package.inertia",
+            Some(format!("\"{}\"", i.get_ref())),
+            String::new(),
+        ),
+        (None, Some(p)) => {
+            let parts: f64 = rp
+                .inertia_parts
+                .iter()
+                .filter_map(|p| ctx.q(&p.get_ref().mass, Quantity::Mass, "").ok())
+                .sum();
+            (
+                p.span().start,
+                "package.inertia_parts",
+                None,
+                format!(" (from the parts, whose masses add up to {parts:.4e} kg)"),
+            )
+        }
+        (None, None) => (package.span().start, "package.inertia", None, String::new()),
+    };
+    let why = if k < k_min {
+        format!("below a thousandth of the package's overall length {length:.4} m: real packages have k of some 0.2 to 0.3 times their length")
+    } else {
+        format!("more than the largest distance from the CG to any point of the package, {d_max:.4} m, which no distribution of its mass {mass:.4e} kg can give")
+    };
+    Err(ctx.err(
+        at,
+        field,
+        value,
+        format!(
+            "the inertia {inertia:.4e} kg m^2{from} gives a radius of gyration k = sqrt(I / M) = {k:.4e} m, {why}; expected {}, with k between {k_min:.4e} m and {d_max:.4} m",
+            Quantity::Inertia.expected()
+        ),
+    ))
+}
+
 /// Transverse inertia of uniform solid cylinders about the CG:
 /// I = sum m (3 r^2 + L^2) / 12 + m (x_c - x_cg)^2.
-pub(super) fn inertia_from_parts(
+fn inertia_from_parts(
     ctx: &Ctx,
     parts: &[Spanned<RawInertiaPart>],
     cg: f64,
