@@ -9,7 +9,8 @@
 //! `csv` (the CSV tables a deck names: coupon curves, user F-d curves), with the serde types of
 //! the deck as written in `raw` and the physically sensible ranges in `range`. This module holds
 //! the parse context that locates errors, the mapping of TOML errors to deck fields and the
-//! entry points.
+//! entry points. The deck's writer, [`DeckEdit`], puts new values (calibrated or sized) into a
+//! deck's text, keeping its comments: no other module knows where in the text a value lives.
 
 use crate::package::Package;
 use crate::units::{parse_quantity, Quantity};
@@ -18,6 +19,7 @@ use toml::Spanned;
 
 mod csv;
 mod design;
+mod edit;
 mod limiter;
 mod material;
 mod package;
@@ -26,6 +28,7 @@ mod raw;
 mod zones;
 
 pub use design::{builtin_design, load_design, parse_design};
+pub use edit::{pressure_text, significant, strengths_deck, DeckEdit, DeckEditError};
 use range::{short, Range};
 use raw::{Row, F, S};
 
