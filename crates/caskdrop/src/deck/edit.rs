@@ -294,6 +294,12 @@ mod tests {
         let err = e.set_lockup_strain("cu", 0.6).unwrap_err();
         assert_eq!(
             err.to_string(),
+            "cannot edit the deck: materials.cu is not a table"
+        );
+        let mut e = DeckEdit::new("[limiters.top]\n").unwrap();
+        let err = e.set_lockup_strain("cu", 0.6).unwrap_err();
+        assert_eq!(
+            err.to_string(),
             "cannot edit the deck: no [materials.cu] in the deck text"
         );
     }
