@@ -12,7 +12,7 @@ use caskdrop::commands::{self, CompareSpec, DeckSource};
 use caskdrop::pipeline::DropOptions;
 use caskdrop::report::compare::{compare_output_table, compare_svg};
 use caskdrop::units::UnitSystem;
-use caskdrop::validation::report::model_text;
+use caskdrop::report::model_text;
 
 /// Arguments of `caskdrop compare`.
 #[derive(Debug, Clone, clap::Args)]

@@ -6,7 +6,7 @@ use crate::output::{status, OutDir, Plan, Printer};
 use crate::{args, output, ModelFlags, Outcome};
 use anyhow::Result;
 use caskdrop::commands::{self, DeckSource, DesignOutput, DesignRun, Progress, Stage};
-use caskdrop::design::tables::{
+use caskdrop::report::design::{
     attachment_table, cases_table, governing_table, monte_carlo_tables, points_table,
     problems_table, tolerance_table, verdict_table,
 };
@@ -206,7 +206,7 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
         .check()?;
     let meta = crate::metadata(
         a.deck.as_deref(),
-        &caskdrop::validation::report::model_text(&a.study.model.model()?),
+        &caskdrop::report::model_text(&a.study.model.model()?),
         u,
     )?;
     let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
@@ -275,7 +275,7 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
     let (deck_text, source) = crate::deck_source(a.deck.as_deref())?;
     let meta = crate::metadata(
         a.deck.as_deref(),
-        &caskdrop::validation::report::model_text(&a.study.model.model()?),
+        &caskdrop::report::model_text(&a.study.model.model()?),
         u,
     )?;
     let dir = OutDir::prepare(&a.out)?;

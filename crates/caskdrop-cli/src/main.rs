@@ -369,7 +369,7 @@ fn run(cli: Cli) -> Result<Outcome> {
                 },
             })?;
             let (p, r) = (&run.package, &run.response);
-            let what = caskdrop::validation::report::model_text(&m);
+            let what = caskdrop::report::model_text(&m);
             let t = drop_table(p, theta, r, u, &what);
             if let Some(dir) = dir {
                 let meta = metadata(deck.as_deref(), &what, u)?;

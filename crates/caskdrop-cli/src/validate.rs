@@ -177,7 +177,7 @@ pub fn run_validate(a: &ValidateArgs, u: UnitSystem) -> Result<Outcome> {
     if let Some(dir) = dir {
         let meta = crate::metadata(
             a.deck.as_deref(),
-            &caskdrop::validation::report::model_text(&o.model),
+            &caskdrop::report::model_text(&o.model),
             u,
         )?;
         dir.write("validation.csv", t.to_csv_with(Some(&meta)).as_bytes())?;
@@ -269,7 +269,7 @@ fn run_cross(a: &ValidateArgs, p: &Package, tests: &TestsFile, u: UnitSystem) ->
     if let Some(dir) = dir {
         let meta = crate::metadata(
             a.deck.as_deref(),
-            &caskdrop::validation::report::model_text(&spec.model),
+            &caskdrop::report::model_text(&spec.model),
             u,
         )?;
         dir.write(
@@ -345,7 +345,7 @@ pub fn run_calibrate(a: &CalibrateArgs, u: UnitSystem) -> Result<Outcome> {
             serde_json::to_string_pretty(&serde_json::json!({
                 "metadata": crate::metadata(
                     Some(&a.deck),
-                    &caskdrop::validation::report::model_text(&a.opts.model.model()?),
+                    &caskdrop::report::model_text(&a.opts.model.model()?),
                     u,
                 )?,
                 "units": "fitted values in each parameter's own unit (psi for crush strengths, s/m for dynamic.b); Table 1's: deceleration g (contact force over weight), crush in, duration ms",
@@ -419,7 +419,7 @@ fn deck_text(
         format!("Calibrated from {name} by: {}", cmd.join(" ")),
         format!(
             "Fitted with the {}; compare with: caskdrop validate {shown} {extra}",
-            caskdrop::validation::report::model_text(&a.opts.model.model()?),
+            caskdrop::report::model_text(&a.opts.model.model()?),
         ),
         "Fitted values (the rest of the deck is unchanged):".to_string(),
     ];

@@ -421,7 +421,7 @@ impl PyDeck {
         d.set_item("energy", to_py(py, &r.energy)?)?;
         d.set_item("warnings", to_py(py, &r.warnings)?)?;
         d.set_item("rhs_evaluations", r.rhs_evaluations)?;
-        let what = caskdrop::validation::report::model_text(&o.model);
+        let what = caskdrop::report::model_text(&o.model);
         d.set_item(
             "text",
             drop_table(p, theta, &r, UnitSystem::Si, &what).to_text(),

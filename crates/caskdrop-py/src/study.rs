@@ -9,7 +9,7 @@ use crate::options::drop_options;
 use caskdrop::design::cases::zone_names;
 use caskdrop::design::monte_carlo::Stats;
 use caskdrop::design::study::ImpactResult;
-use caskdrop::design::tables::{
+use caskdrop::report::design::{
     governing_table, monte_carlo_tables, point_verdict, tolerance_table,
 };
 use caskdrop::design::{check_step, Envelope, McResult, McSample, Study};
@@ -310,7 +310,7 @@ impl PyStudy {
     /// The model with its options, in words.
     #[getter]
     fn model(&self) -> String {
-        caskdrop::validation::report::model_text(&self.study.options.model)
+        caskdrop::report::model_text(&self.study.options.model)
     }
 
     /// The sweep angles (deg) and their labels.

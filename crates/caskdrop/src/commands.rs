@@ -21,6 +21,15 @@ use crate::design::DesignSpec;
 use crate::dynamics::{Model, Response};
 use crate::package::{End, Package};
 use crate::pipeline::{run_drop, DropError, DropOptions};
+use crate::sizing::{SizingError, SizingResult, SizingSpec, StrengthWindow};
+use crate::validation::calibrate::{CalibrationReport, CalibrationSpec};
+use crate::validation::cross::{default_fit, default_folds, CrossReport};
+use crate::validation::deck_edit::{calibrated_deck, strengths_deck};
+use crate::validation::params::ParamName;
+use crate::validation::report::{similitude_at, validate_at, SimilitudeReport, ValidationReport};
+use crate::validation::runner::AccelAt;
+use crate::validation::tests_file::TestsFile;
+use crate::validation::ValidationError;
 use std::path::PathBuf;
 
 /// Replica scales a command accepts (model / full size): lengths s, masses s^3, inertia s^5.
@@ -47,6 +56,15 @@ pub enum CommandError {
     /// the design study cannot run
     #[error(transparent)]
     Design(#[from] crate::design::DesignError),
+    /// the validation or calibration cannot run
+    #[error(transparent)]
+    Validation(#[from] ValidationError),
+    /// the sizing cannot run
+    #[error(transparent)]
+    Sizing(#[from] SizingError),
+    /// a check of the command's own result failed (a bug: please report it)
+    #[error("internal: {0}")]
+    Internal(String),
     /// the replica scale is outside [`SCALE_RANGE`]
     #[error("replica scale {0}: expected a number in [0.001, 10] (model / full size, e.g. 0.25 for quarter scale)")]
     Scale(f64),
@@ -465,5 +483,391 @@ pub fn design(run: &DesignRun, progress: &dyn Progress) -> Result<DesignOutput, 
         monte_carlo,
         key_curves,
         drops_run: drops.into_inner(),
+    })
+}
+
+/// Where the measured drop tests come from.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum TestsSource {
+    /// Table 1 of the paper (the quarter-scale tests, built in)
+    #[default]
+    Builtin,
+    /// a JSON file like `data/table1.json`
+    File(PathBuf),
+}
+
+impl TestsSource {
+    /// The tests file read and checked.
+    pub fn read(&self) -> Result<TestsFile, ValidationError> {
+        match self {
+            TestsSource::Builtin => TestsFile::builtin(),
+            TestsSource::File(p) => TestsFile::load(p),
+        }
+    }
+}
+
+/// `validate`: a deck against the measured drop tests (Table 1, paper section 5).
+#[derive(Debug, Clone)]
+pub struct ValidateSpec {
+    /// the deck (the full-size package; the tests are run on its replica at the tests' scale)
+    pub deck: DeckSource,
+    /// the measured tests
+    pub tests: TestsSource,
+    /// the model and its options
+    pub options: DropOptions,
+    /// where the compared deceleration is read
+    pub accel_at: AccelAt,
+    /// also run every test at full size, against the replica scaled up (the effect of gravity)
+    pub similitude: bool,
+}
+
+impl ValidateSpec {
+    /// The built-in tests, the CG's deceleration, no similitude check.
+    pub fn new(deck: DeckSource, options: DropOptions) -> ValidateSpec {
+        ValidateSpec {
+            deck,
+            tests: TestsSource::Builtin,
+            options,
+            accel_at: AccelAt::Cg,
+            similitude: false,
+        }
+    }
+}
+
+/// `validate`'s output: predicted against measured, case by case, and the similitude check if
+/// asked ([`crate::report::validation`] renders them).
+#[derive(Debug, Clone)]
+pub struct ValidateOutput {
+    /// the deck's name
+    pub source: String,
+    /// Table 1 side by side
+    pub report: ValidationReport,
+    /// full size against the replica scaled up, if asked
+    pub similitude: Option<SimilitudeReport>,
+}
+
+/// Run the measured tests on a deck ([`ValidateSpec`]).
+pub fn validate(spec: &ValidateSpec) -> Result<ValidateOutput, CommandError> {
+    let (p, source) = spec.deck.load()?;
+    let tests = spec.tests.read()?;
+    let report = validate_at(&p, &tests, &spec.options, spec.accel_at)?;
+    let similitude = if spec.similitude {
+        Some(similitude_at(&p, &tests, &spec.options, spec.accel_at)?)
+    } else {
+        None
+    };
+    Ok(ValidateOutput {
+        source,
+        report,
+        similitude,
+    })
+}
+
+/// `validate` with cross-validation: the calibration fitted on each fold of the cases, the
+/// held-out cases predicted.
+#[derive(Debug, Clone)]
+pub struct CrossSpec {
+    /// the deck
+    pub deck: DeckSource,
+    /// the measured tests
+    pub tests: TestsSource,
+    /// the fitted cases of each fold (None: leave one case out, then A+C)
+    pub folds: Option<Vec<Vec<String>>>,
+    /// the calibration run on each fold; an empty `fit` fits every zone's crush strength and
+    /// the rate constant b
+    pub calibration: CalibrationSpec,
+}
+
+/// The cross-validation's output.
+#[derive(Debug, Clone)]
+pub struct CrossOutput {
+    /// the deck's name
+    pub source: String,
+    /// the parameters fitted on each fold
+    pub fit: Vec<ParamName>,
+    /// every fold, fitted and held-out errors, and the leave-one-out summary
+    pub report: CrossReport,
+}
+
+/// Cross-validate a deck's calibration ([`CrossSpec`]).
+pub fn cross_validate(spec: &CrossSpec) -> Result<CrossOutput, CommandError> {
+    let (p, source) = spec.deck.load()?;
+    let tests = spec.tests.read()?;
+    let folds = spec.folds.clone().unwrap_or_else(default_folds);
+    let mut calibration = spec.calibration.clone();
+    if calibration.fit.is_empty() {
+        calibration.fit = default_fit(&p);
+    }
+    let report = crate::validation::cross::cross_validate(&p, &tests, &calibration, &folds)?;
+    Ok(CrossOutput {
+        source,
+        fit: calibration.fit,
+        report,
+    })
+}
+
+/// `calibrate`: fit deck parameters to the measured tests.
+#[derive(Debug, Clone)]
+pub struct CalibrateSpec {
+    /// the deck whose parameters are fitted
+    pub deck: DeckSource,
+    /// the measured tests
+    pub tests: TestsSource,
+    /// what is fitted, to which cases, with which weights and model
+    pub calibration: CalibrationSpec,
+    /// write the calibrated deck's text: the lines of its header that say how it was made (the
+    /// fitted values are added), and the folder it will be read from (relative curve files)
+    pub write_deck: Option<DeckHeader>,
+}
+
+/// The provenance of a written deck: the header lines the caller gives (the command line,
+/// how to check it), and the folder the deck will be read from.
+#[derive(Debug, Clone, Default)]
+pub struct DeckHeader {
+    /// the header's first lines
+    pub lines: Vec<String>,
+    /// the folder the written deck's relative paths are read from (None: the working folder)
+    pub dir: Option<PathBuf>,
+}
+
+/// `calibrate`'s output.
+#[derive(Debug, Clone)]
+pub struct CalibrateOutput {
+    /// the deck's name
+    pub source: String,
+    /// the fit: values, intervals, residuals, sensitivities, Table 1 before and after
+    pub report: CalibrationReport,
+    /// why the fit is rejected (not converged, a parameter at a bound), if it is
+    pub rejected: Option<String>,
+    /// the calibrated deck (comments and layout kept, under its header), checked to parse
+    /// back to the fitted values; None when not asked or the fit is rejected
+    pub deck_text: Option<String>,
+}
+
+/// Fit a deck's parameters ([`CalibrateSpec`]).
+pub fn calibrate(spec: &CalibrateSpec) -> Result<CalibrateOutput, CommandError> {
+    let deck = spec.deck.read()?;
+    let tests = spec.tests.read()?;
+    let report = crate::validation::calibrate::calibrate(&deck.package, &tests, &spec.calibration)?;
+    let rejected = report.check().err().map(|e| e.to_string());
+    let deck_text = match (&spec.write_deck, &rejected) {
+        (Some(h), None) => Some(calibrated_text(&deck, &report, h)?),
+        _ => None,
+    };
+    Ok(CalibrateOutput {
+        source: deck.name,
+        report,
+        rejected,
+        deck_text,
+    })
+}
+
+/// The calibrated deck: the input's text with the fitted values under the header, parsed back
+/// to check that it carries them.
+fn calibrated_text(
+    deck: &Deck,
+    rep: &CalibrationReport,
+    h: &DeckHeader,
+) -> Result<String, CommandError> {
+    let mut header = h.lines.clone();
+    header.push("Fitted values (the rest of the deck is unchanged):".to_string());
+    for q in &rep.params {
+        header.push(format!(
+            "  {} = {:.6} {} (start {:.6})",
+            q.name, q.value, q.unit, q.initial
+        ));
+    }
+    for (fo, le, r) in &rep.ties {
+        header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
+    }
+    let text = calibrated_deck(&deck.text, &rep.values, &header)?;
+    let back = parse_deck(&text, &deck.name, h.dir.as_deref())?;
+    for (q, v) in &rep.values {
+        let got = q.get(&back);
+        if (got - v).abs() > 1e-5 * v.abs() {
+            return Err(CommandError::Internal(format!(
+                "the written deck has {} = {got}, the fit {v}",
+                q.name
+            )));
+        }
+    }
+    Ok(text)
+}
+
+/// `size`: the zone crush strengths that pass every criterion of the design study.
+#[derive(Debug, Clone)]
+pub struct SizeSpec {
+    /// the deck (its package and `[design]` table)
+    pub deck: DeckSource,
+    /// sweep step of the full study's drop angle, deg (must divide 90)
+    pub theta_step_deg: f64,
+    /// size on these sweep angles only, deg (None: every angle of the study)
+    pub angles: Option<Vec<f64>>,
+    /// the model and its options
+    pub options: DropOptions,
+    /// what varies, within which bounds and ties, with which margins, to what end; an empty
+    /// `vary` varies every zone
+    pub sizing: SizingSpec,
+    /// write the sized deck's text (when the sizing is feasible) under this header
+    pub write_deck: Option<DeckHeader>,
+}
+
+/// `size`'s output.
+#[derive(Debug, Clone)]
+pub struct SizeOutput {
+    /// the deck's name
+    pub source: String,
+    /// the package as given
+    pub package: Package,
+    /// the sizing: strengths before and after, the envelope before and after, sensitivities,
+    /// the binding criteria when infeasible
+    pub result: SizingResult,
+    /// the sized deck (comments kept, a header naming the result), checked to parse back to
+    /// the sized strengths; None when not asked or infeasible
+    pub deck_text: Option<String>,
+    /// wall time of the areas and curves (computed once), s
+    pub areas_seconds: f64,
+    /// wall time in all, s
+    pub total_seconds: f64,
+}
+
+/// Size a deck's crush strengths ([`SizeSpec`]); `progress` hears each round's news.
+pub fn size(
+    spec: &SizeSpec,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<SizeOutput, CommandError> {
+    use crate::design::{check_step, study::check_study, Study};
+    use crate::sizing::{zone_strengths, SizingError, SpecItem};
+    let deck = spec.deck.read()?;
+    let start = std::time::Instant::now();
+    check_step(spec.theta_step_deg)?;
+    check_study(&deck.package, &deck.design, spec.theta_step_deg)?;
+    let mut study = Study::new(&deck.package, &deck.design, spec.theta_step_deg, spec.options)?;
+    if let Some(degs) = &spec.angles {
+        study = study.only_angles(degs).map_err(|e| SizingError::Spec {
+            item: SpecItem::Angles,
+            message: e.to_string(),
+        })?;
+    }
+    let areas_seconds = start.elapsed().as_secs_f64();
+    let mut sizing = spec.sizing.clone();
+    if sizing.vary.is_empty() {
+        sizing.vary = zone_strengths(&deck.package)
+            .into_iter()
+            .map(|(z, _)| z)
+            .collect();
+    }
+    let result = crate::sizing::size(&study, &sizing, progress)?;
+    let total_seconds = start.elapsed().as_secs_f64();
+    let deck_text = match &spec.write_deck {
+        Some(h) if result.feasible => Some(sized_text(&deck, &study, &result, h)?),
+        _ => None,
+    };
+    Ok(SizeOutput {
+        source: deck.name,
+        package: deck.package,
+        result,
+        deck_text,
+        areas_seconds,
+        total_seconds,
+    })
+}
+
+/// The sized deck: the input's text with the sized strengths under a header naming the result
+/// (SI and US customary), parsed back to check that it carries them.
+fn sized_text(
+    deck: &Deck,
+    study: &crate::design::Study,
+    r: &SizingResult,
+    h: &DeckHeader,
+) -> Result<String, CommandError> {
+    use crate::sizing::{with_strengths, zone_strengths};
+    use crate::units::{Shown, UnitSystem};
+    let a = &r.after;
+    let at = |g: &Option<crate::sizing::GoverningDrop>| {
+        g.as_ref().map_or("-".to_string(), |d| {
+            format!(
+                "{} deg, {}",
+                crate::design::problems::short_number(d.theta_deg),
+                d.case_label
+            )
+        })
+    };
+    let mut header = h.lines.clone();
+    header.push(format!("Sized from {}: {}", deck.name, r.objective.describe()));
+    header.push(format!(
+        "Full study at the sized strengths: peak g {:.2} g at {} (limit {:.1} g), deepest crush {:.1} % of the available at {}; design verdict {}",
+        a.peak_g,
+        at(&a.peak_g_at),
+        study.package.acceptance.peak_g,
+        100.0 * a.crush_ratio,
+        at(&a.crush_at),
+        if a.pass { "PASS" } else { "FAIL" }
+    ));
+    header.push("Sized values (the rest of the deck is unchanged):".to_string());
+    for z in &r.zones {
+        header.push(format!(
+            "  zone.{} = {} = {} (was {} = {})",
+            z.zone,
+            UnitSystem::Us.show(Shown::Pressure, z.after),
+            UnitSystem::Si.show(Shown::Pressure, z.after),
+            UnitSystem::Us.show(Shown::Pressure, z.before),
+            UnitSystem::Si.show(Shown::Pressure, z.before)
+        ));
+    }
+    let text = strengths_deck(&deck.text, &r.strengths(), &header)?;
+    let back = parse_deck(&text, &deck.name, h.dir.as_deref())?;
+    let want = with_strengths(&study.package, &r.strengths());
+    for ((z, got), (_, w)) in zone_strengths(&back).iter().zip(zone_strengths(&want)) {
+        if (got - w).abs() > 1e-6 * w {
+            return Err(CommandError::Internal(format!(
+                "the written deck has zone {z} = {got} Pa, the sizing {w} Pa"
+            )));
+        }
+    }
+    Ok(text)
+}
+
+/// `report`: the design study with everything the self-contained HTML report shows.
+#[derive(Debug, Clone)]
+pub struct ReportRun {
+    /// the design study (its key-angle curves are always computed)
+    pub design: DesignRun,
+}
+
+/// `report`'s output: the design study, the validation against Table 1 and the strength
+/// window, each computed once ([`crate::report::html::report_html`] renders them).
+#[derive(Debug, Clone)]
+pub struct ReportOutput {
+    /// the design study with its key-angle curves and governing histories
+    pub design: DesignOutput,
+    /// Table 1 against this deck, or why there is none (the tests need the deck's geometry to
+    /// fit their angles)
+    pub validation: Result<ValidationReport, String>,
+    /// the strength window: a common factor on every zone's strength, on the same study (the
+    /// special angles and every 5 deg, each distinct case once)
+    pub window: StrengthWindow,
+}
+
+/// Run the study, Table 1 and the strength window for the report ([`ReportRun`]).
+pub fn report(run: &ReportRun, progress: &dyn Progress) -> Result<ReportOutput, CommandError> {
+    let mut d = run.design.clone();
+    d.report_data = true;
+    let design = design(&d, progress)?;
+    let validation = TestsFile::builtin()
+        .and_then(|tests| {
+            crate::validation::report::validate_with(&design.deck.package, &tests, &d.options)
+        })
+        .map_err(|e| e.to_string());
+    let window = crate::sizing::strength_window(
+        &design.study,
+        &crate::sizing::window::default_factors(),
+        crate::sizing::Margins::default(),
+        5f64.max(design.study.theta_step_deg),
+    )?;
+    Ok(ReportOutput {
+        design,
+        validation,
+        window,
     })
 }

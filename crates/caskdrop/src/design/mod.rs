@@ -20,7 +20,6 @@ pub mod problems;
 pub mod rng;
 pub mod spec;
 pub mod study;
-pub mod tables;
 pub mod verdict;
 
 pub use attachment::{attachment_demand, AttachmentDemand};

@@ -1,6 +1,6 @@
 //! What went wrong in an envelope, grouped by cause: each group once, with its angle ranges
 //! ("1-4, 51-64 deg") and how many drops and tolerance cases it covers; the full list is one
-//! row per point (see [`crate::design::tables::problems_table`]).
+//! row per point (see [`crate::report::design::problems_table`]).
 
 use super::cases::ToleranceCase;
 use super::study::DesignPoint;

@@ -110,7 +110,7 @@ pub fn compare_output_table(o: &CompareOutput, u: UnitSystem) -> Table {
         c.source,
         o.package.name,
         o.theta_deg,
-        crate::validation::report::model_text(&o.model)
+        crate::report::model_text(&o.model)
     );
     if let Some(n) = inferred_note(&o.package) {
         t.note(n);

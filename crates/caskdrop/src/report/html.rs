@@ -11,7 +11,7 @@ use crate::design::attachment::AttachmentDemand;
 use crate::design::cases::celsius;
 use crate::design::monte_carlo::McResult;
 use crate::design::study::{Envelope, Study};
-use crate::design::tables::{
+use crate::report::design::{
     attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
 };
 use crate::design::{GoverningRun, KeyCurves};
@@ -46,9 +46,9 @@ pub struct ReportInput<'a> {
     pub governing_runs: &'a [GoverningRun],
     /// Monte Carlo result, if run
     pub monte_carlo: Option<&'a McResult>,
-    /// validation tables (predicted vs measured), when a validation module provides them; None
-    /// shows how to run `caskdrop validate`
-    pub validation: Option<&'a [Table]>,
+    /// the validation against Table 1 (predicted vs measured), when the deck's geometry fits
+    /// the tests; None shows how to run `caskdrop validate`
+    pub validation: Option<&'a crate::validation::report::ValidationReport>,
     /// where the deck came from
     pub source: &'a str,
     /// the command line that made the report
@@ -381,9 +381,9 @@ pub fn inputs_table(s: &Study, u: UnitSystem) -> Table {
     trow(
         &mut t,
         "dynamic model".into(),
-        crate::validation::report::model_text(&s.options.model),
+        crate::report::model_text(&s.options.model),
     );
-    t.note(crate::design::tables::DECEL_NOTE);
+    t.note(crate::report::design::DECEL_NOTE);
     if let Some(n) = inferred_note(p) {
         t.note(n);
     }
@@ -432,12 +432,12 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
 
     tables.push((
         "verdict".into(),
-        crate::design::tables::verdict_table(s, r.verdict),
+        crate::report::design::verdict_table(s, r.verdict),
     ));
-    tables.push(("cases".into(), crate::design::tables::cases_table(s, u)));
+    tables.push(("cases".into(), crate::report::design::cases_table(s, u)));
     tables.push((
         "problems".into(),
-        crate::design::tables::problems_table(s, e, u),
+        crate::report::design::problems_table(s, e, u),
     ));
     tables.push(("inputs".into(), inputs_table(s, u)));
     tables.push(("governing".into(), governing_table(s, e, u)));
@@ -455,12 +455,13 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
         tables.push(("exceedance".into(), ts[1].clone()));
     }
     if let Some(w) = r.window {
-        tables.push(("strength_window".into(), w.table(s, u)));
+        tables.push(("strength_window".into(), super::size::window_table(w, s, u)));
     }
     if let Some(v) = r.validation {
-        for (i, t) in v.iter().enumerate() {
-            tables.push((format!("validation_{i}"), t.clone()));
-        }
+        tables.push((
+            "validation_0".into(),
+            super::validation::validation_table(v, u),
+        ));
     }
     let (geo_profiles, geo_zones) = geometry_tables(p, u);
     tables.push(("geometry_profiles".into(), geo_profiles));
@@ -473,7 +474,7 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
             .map_or(String::new(), |(n, t)| table_html(t, n))
     };
     let meta = r.metadata;
-    let model = crate::validation::report::model_text(&s.options.model);
+    let model = crate::report::model_text(&s.options.model);
     let pass = r.verdict.pass;
 
     let mut h = String::new();
@@ -531,7 +532,7 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
         ));
     }
     h.push_str("</tbody></table>");
-    if let Some(w) = crate::design::tables::coinciding_cases_note(s) {
+    if let Some(w) = crate::report::design::coinciding_cases_note(s) {
         h.push_str(&format!("<p class=\"warning\">{}</p>", escape(&w)));
     }
     h.push_str(&format!(
@@ -686,13 +687,13 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
         } else {
             format!(
                 "the shaded interval passes both: <strong>k in {}</strong>",
-                escape(&crate::sizing::window::intervals_text(&w.feasible))
+                escape(&super::size::intervals_text(&w.feasible))
             )
         };
         h.push_str(&format!(
             "<p>How much room the design has: a common factor k on every zone's crush strength, and the envelope's highest peak g (over the g limit) and deepest crush (over the available crush) as functions of k. Lower strengths lower the g but use more crush. Here {both} (crush passes for k in {}, g for k in {}). <code>caskdrop size</code> varies the zones separately.</p>",
-            escape(&crate::sizing::window::intervals_text(&w.crush_ok)),
-            escape(&crate::sizing::window::intervals_text(&w.g_ok)),
+            escape(&super::size::intervals_text(&w.crush_ok)),
+            escape(&super::size::intervals_text(&w.g_ok)),
         ));
         h.push_str(&figure(
             "strength_window",
@@ -736,11 +737,9 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
     // 8. validation
     h.push_str(&head(7));
     match r.validation {
-        Some(v) => {
+        Some(_) => {
             h.push_str("<p class=\"note\">The paper's four quarter-scale 9 m drop tests (section 5, Table 1) run on this deck's replica at the tests' scale and scaled to full size, beside the paper's predictions and the measurements. This checks the model on the deck's own strengths: with the benchmark's uncalibrated starting strengths the errors are large by design.</p>");
-            for i in 0..v.len() {
-                h.push_str(&tab(&format!("validation_{i}")));
-            }
+            h.push_str(&tab("validation_0"));
         }
         None => h.push_str("<p>Not included in this report: this deck's geometry does not fit the tests' angles. <code>caskdrop validate</code> compares the model with the paper's Table 1 (deceleration, crush and duration of tests A-D; HI-STAR 100-like benchmark, geometry inferred).</p>"),
     }
@@ -912,7 +911,7 @@ fn assumptions_html(s: &Study, u: UnitSystem) -> String {
     let mut items: Vec<String> = Vec::new();
     items.push(format!(
         "<strong>Model.</strong> {}. The static force-crush curve of each limiter comes from the interpenetration of its envelope with the target and of the backbone with the honeycomb (paper section 4): F = min(p1 A1, p2 A2) at every increment. The planar model treats the package as a rigid body with three degrees of freedom (two translations and the axis angle) run to rest; the paper model is the paper's three steps (primary crush, rotation about the pivot, secondary impact) and refuses the small angles where the secondary end reaches the target during the primary crush.",
-        escape(&crate::validation::report::model_text(&s.options.model))
+        escape(&crate::report::model_text(&s.options.model))
     ));
     items.push("<strong>Deceleration.</strong> Every deceleration is the contact force over the weight, z F / (M g): what an accelerometer at the CG reads (the kinematic acceleration is one g less while gravity acts). The end readings add the rigid-body rotation terms.".into());
     items.push("<strong>Strain definition (a choice the paper leaves open).</strong> eps = (d_ext + d_int) / T(theta) at both interfaces, T the available crush (the honeycomb depth between the envelope's and the backbone's lowest points along the vertical). Lock-up therefore stiffens both interfaces together as d approaches T; d = T is the crush at which the backbone reaches the target, and a drop that needs more BOTTOMS OUT.".into());
@@ -935,7 +934,7 @@ fn assumptions_html(s: &Study, u: UnitSystem) -> String {
     items.push("<strong>Dynamic multiplier.</strong> z multiplies the static resistance (z = a + b v on the local crush velocity, or as the deck gives it).".into());
     items.push(format!(
         "<strong>Tolerance cases.</strong> Crush strengths x factor x the material's temperature factor; mass and inertia x the weight factor (the limiters' own masses unchanged). {}",
-        crate::design::tables::coinciding_cases_note(s)
+        crate::report::design::coinciding_cases_note(s)
             .map_or(String::new(), |w| escape(&w))
     ));
     if p.geometry_inferred {

@@ -417,7 +417,7 @@ pub fn window_svg(w: &crate::sizing::StrengthWindow, name: &str) -> Result<Strin
         } else {
             format!(
                 "passes both: k in {}",
-                crate::sizing::window::intervals_text(&w.feasible)
+                super::size::intervals_text(&w.feasible)
             )
         },
         &w.feasible,

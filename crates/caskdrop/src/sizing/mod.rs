@@ -75,6 +75,8 @@ pub enum SpecItem {
     Ties,
     /// the working set's angle step
     Step,
+    /// the sweep angles sized on
+    Angles,
 }
 
 fn spec_err(item: SpecItem, message: String) -> SizingError {

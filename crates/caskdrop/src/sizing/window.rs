@@ -7,8 +7,6 @@ use super::eval::{with_strengths, zone_strengths, Criteria};
 use super::spec::Margins;
 use super::SizingError;
 use crate::design::{Study, SweepAngle};
-use crate::table::{num, q, Cell, Table};
-use crate::units::{Shown, UnitSystem};
 use serde::Serialize;
 
 /// The envelope at one factor k.
@@ -176,77 +174,6 @@ pub fn strength_window(
     })
 }
 
-/// "0.84-1.12, 1.5-1.6" or "none".
-pub fn intervals_text(v: &[(f64, f64)]) -> String {
-    if v.is_empty() {
-        return "none".into();
-    }
-    v.iter()
-        .map(|(a, b)| format!("{a:.3}-{b:.3}"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-impl StrengthWindow {
-    /// The window as a table (the CSV/JSON and the report's table), in unit system `u`.
-    pub fn table(&self, study: &Study, u: UnitSystem) -> Table {
-        let zones = zone_strengths(&study.package);
-        let mut h: Vec<String> = vec!["k [-]".into()];
-        for (z, _) in &zones {
-            h.push(u.header(&format!("p_c {z}"), Shown::Pressure));
-        }
-        h.extend([
-            "max peak g CG [g]".to_string(),
-            "theta of max peak g [deg]".into(),
-            "max crush / available [-]".into(),
-            "theta of max crush / available [deg]".into(),
-            u.header("least margin", Shown::Length),
-            "bottoming drops".into(),
-            "unfinished drops".into(),
-            "verdict".into(),
-        ]);
-        let mut t = Table::with_headers(
-            format!("caskdrop: strength window, {}", study.package.name),
-            h,
-        );
-        for r in &self.rows {
-            let mut row = vec![num(r.k, 3)];
-            for (_, p) in &zones {
-                row.push(q(u, Shown::Pressure, p * r.k));
-            }
-            row.extend([
-                num(r.peak_g, 2),
-                num(r.peak_g_theta, 3),
-                num(r.crush_ratio, 3),
-                num(r.crush_theta, 3),
-                q(u, Shown::Length, r.min_margin),
-                Cell::Int(r.bottoming as i64),
-                Cell::Int(r.unfinished as i64),
-                Cell::Text(if r.pass() { "pass" } else { "FAIL" }.into()),
-            ]);
-            t.row(row);
-        }
-        t.note(format!(
-            "k: common factor on every zone's nominal crush strength; {} drops per factor (the special angles and a coarser grid x the distinct tolerance cases, as the sizing's working set; the slapdown-critical refinement is not run)",
-            self.drops_per_factor
-        ));
-        t.note(format!(
-            "criteria: peak g <= {:.1} g ({:.1} g limit less a {:.0} % margin); crush <= {:.0} % of the available crush, no bottoming; every drop finished",
-            (1.0 - self.margins.g) * self.limit_g,
-            self.limit_g,
-            self.margins.g * 100.0,
-            (1.0 - self.margins.crush) * 100.0
-        ));
-        t.note(format!(
-            "crush passes for k in {}; g passes for k in {}; WINDOW (both pass): {} (edges interpolated linearly between factors)",
-            intervals_text(&self.crush_ok),
-            intervals_text(&self.g_ok),
-            intervals_text(&self.feasible)
-        ));
-        t.note("deceleration: the contact force over the weight, z F / (M g), at the CG (what an accelerometer there reads, in g)");
-        t
-    }
-}
 
 #[cfg(test)]
 mod tests {

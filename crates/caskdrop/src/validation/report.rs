@@ -14,8 +14,6 @@ use crate::dynamics::Model;
 use crate::package::inferred_note;
 use crate::package::Package;
 use crate::pipeline::DropOptions;
-use crate::table::{f, num, q, Cell, Fmt, Table};
-use crate::units::{Shown, UnitSystem, INCH};
 use serde::Serialize;
 
 /// Relative error in percent, e = (predicted - measured) / measured x 100.
@@ -289,24 +287,6 @@ pub struct ValidationReport {
     pub summary: Vec<ErrorSummary>,
 }
 
-/// A Table 1 value (in, g or ms, as the tests file holds it) as a cell in unit system `u`.
-fn value_cell(qn: Quantity, x: f64, u: UnitSystem) -> Cell {
-    match qn {
-        Quantity::Crush => q(u, Shown::Length, x * INCH),
-        Quantity::Decel => num(x, 1),
-        Quantity::Duration => num(x, 1),
-    }
-}
-
-/// The unit of a Table 1 quantity in unit system `u`.
-fn value_unit(qn: Quantity, u: UnitSystem) -> &'static str {
-    match qn {
-        Quantity::Crush => u.length_unit(),
-        Quantity::Decel => "g",
-        Quantity::Duration => "ms",
-    }
-}
-
 impl ValidationReport {
     /// Assemble a report from planned cases and their predictions.
     pub fn new(
@@ -334,169 +314,6 @@ impl ValidationReport {
         }
     }
 
-    /// Table 1 side by side, in unit system `u`: per case, quantity and measured reading,
-    /// caskdrop, the paper, measured, both errors and a flag (bottoming, failed run). A quantity
-    /// measured twice (B's duration) has a row per reading. Notes: the summary, the source,
-    /// "geometry inferred".
-    pub fn table(&self, u: UnitSystem) -> Table {
-        self.table_titled(
-            &format!(
-                "caskdrop validate: {} against Table 1, {}, deceleration (contact force over weight) at the {}, test article at scale {} (9 m drop) scaled to full size",
-                self.package,
-                model_text(&self.model),
-                match self.accel_at {
-                    AccelAt::Cg => "CG",
-                    AccelAt::ImpactEnd => "impact end",
-                },
-                self.scale
-            ),
-            u,
-        )
-    }
-
-    /// [`ValidationReport::table`] with another title.
-    pub fn table_titled(&self, title: &str, u: UnitSystem) -> Table {
-        let mut t = Table::new(
-            title,
-            &[
-                "case",
-                "test",
-                "theta [deg]",
-                "quantity",
-                "unit",
-                "reading",
-                "caskdrop",
-                "paper",
-                "measured",
-                "caskdrop err [%]",
-                "paper err [%]",
-                "flag",
-            ],
-        );
-        for c in &self.cases {
-            let flag = match (&c.caskdrop, &c.failure) {
-                (_, Some(e)) => format!("RUN FAILED: {e}"),
-                (Some(p), None) => match p.bottoming_in {
-                    Some(d) => format!(
-                        "BOTTOMS OUT at {} (available {})",
-                        u.show(Shown::Length, d * INCH),
-                        u.show(Shown::Length, p.available_in * INCH)
-                    ),
-                    None => String::new(),
-                },
-                (None, None) => String::new(),
-            };
-            for qn in Quantity::ALL {
-                let name = match qn {
-                    Quantity::Crush if c.external_crush => "external crush",
-                    Quantity::Crush => "crush",
-                    Quantity::Decel => "deceleration",
-                    Quantity::Duration => "duration",
-                };
-                let readings = qn.readings(&c.measured);
-                let ours = c.caskdrop_errors(qn);
-                let papers = c.paper_errors(qn);
-                for (k, m) in readings.iter().enumerate() {
-                    t.row(vec![
-                        c.id.clone().into(),
-                        c.kind.describe().into(),
-                        num(c.theta_deg, 1),
-                        name.into(),
-                        value_unit(qn, u).into(),
-                        (k + 1).into(),
-                        c.caskdrop
-                            .as_ref()
-                            .map_or(Cell::Empty, |p| value_cell(qn, qn.of(p), u)),
-                        c.paper
-                            .as_ref()
-                            .map_or(Cell::Empty, |p| value_cell(qn, qn.of_paper(p), u)),
-                        value_cell(qn, *m, u),
-                        ours.get(k).map_or(Cell::Empty, |e| num(*e, 1)),
-                        papers.get(k).map_or(Cell::Empty, |e| num(*e, 1)),
-                        if flag.is_empty() {
-                            Cell::Empty
-                        } else {
-                            flag.clone().into()
-                        },
-                    ]);
-                }
-            }
-        }
-        for s in &self.summary {
-            t.note(format!(
-                "mean |error| {}: caskdrop {} % ({} cases), paper {} % ({} cases)",
-                s.quantity.key(),
-                f(s.caskdrop_mae, 1),
-                s.caskdrop_cases,
-                f(s.paper_mae, 1),
-                s.paper_cases
-            ));
-        }
-        t.note("a quantity measured twice (B's duration, 61 and 45.2 ms) has a row per reading with the error against each; each weighs half in the mean");
-        t.note("deceleration: the contact force over the weight, z F / (M g) (an accelerometer reading)");
-        t.note(format!("measured and paper columns: {}", self.source));
-        if let Some(n) = &self.inferred {
-            t.note(n.clone());
-        }
-        t
-    }
-
-    /// The slapdown impacts' decelerations as a band from the CG to the struck end, with the
-    /// measured value placed in it (None without a slapdown case that ran).
-    pub fn band_table(&self) -> Option<Table> {
-        let bands: Vec<DecelBand> = self.cases.iter().filter_map(CaseResult::band).collect();
-        if bands.is_empty() {
-            return None;
-        }
-        let mut t = Table::new(
-            "slapdown decelerations as a band (full size): caskdrop at the CG and at the struck end, the measurement placed in the band",
-            &[
-                "case",
-                "CG [g]",
-                "struck end [g]",
-                "measured [g]",
-                "measured vs band",
-                "outside [%]",
-            ],
-        );
-        for b in &bands {
-            t.row(vec![
-                b.id.clone().into(),
-                num(b.cg_g, 1),
-                num(b.end_g, 1),
-                num(b.measured_g, 1),
-                b.verdict.into(),
-                num(b.outside_percent, 1),
-            ]);
-        }
-        t.note("deceleration: the contact force over the weight, z F / (M g), at the CG; at the struck end the CG's plus the vertical component of alpha x r - omega^2 r (an accelerometer reading there)");
-        t.note("the paper does not say where its accelerometers were: a reading anywhere between the CG and the struck end lies in the band; outside: (measured - nearer edge) / nearer edge");
-        Some(t)
-    }
-
-    /// The mean |error| summary as a table (quantity, caskdrop, paper).
-    pub fn summary_table(&self) -> Table {
-        let mut t = Table::new(
-            "mean absolute error over the cases",
-            &[
-                "quantity",
-                "caskdrop [%]",
-                "caskdrop cases",
-                "paper [%]",
-                "paper cases",
-            ],
-        );
-        for s in &self.summary {
-            t.row(vec![
-                s.quantity.key().into(),
-                num(s.caskdrop_mae, 1),
-                s.caskdrop_cases.into(),
-                num(s.paper_mae, 1),
-                s.paper_cases.into(),
-            ]);
-        }
-        t
-    }
 }
 
 /// Run Table 1 (cases A, B, C, D1, D2 of `tests`) on the replica of `full` at the file's test
@@ -538,32 +355,14 @@ pub fn validate_at(
     Ok(r)
 }
 
-/// The model and its options as text: "planar model, friction none", "paper model (spin
-/// carried into step 2)".
-pub fn model_text(m: &Model) -> String {
-    match m {
-        Model::Planar { friction } => {
-            format!("planar model, friction {}", friction_text(*friction))
-        }
-        Model::Paper { carry_spin: true } => "paper model (spin carried into step 2)".into(),
-        Model::Paper { carry_spin: false } => "paper model".into(),
-    }
-}
-
-/// Friction as text: none, stick, mu=0.3.
-pub fn friction_text(f: crate::dynamics::Friction) -> String {
-    match f {
-        crate::dynamics::Friction::None => "none".into(),
-        crate::dynamics::Friction::Stick => "stick".into(),
-        crate::dynamics::Friction::Coulomb(mu) => format!("mu={mu}"),
-    }
-}
-
-/// One row of the similitude table.
+/// One row of the similitude check: a case and quantity, run at full size and at the test scale
+/// scaled up.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimilitudeRow {
     /// case id
     pub id: String,
+    /// the kind of test ("end drop", "slapdown" ...)
+    pub test: String,
     /// quantity
     pub quantity: Quantity,
     /// full-size package run directly
@@ -575,6 +374,22 @@ pub struct SimilitudeRow {
     pub difference_percent: Option<f64>,
 }
 
+/// The similitude check of a package: every Table 1 case run at full size directly and at the
+/// test scale s, scaled up (accelerations x s, crush / s, durations / s).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimilitudeReport {
+    /// the package's name
+    pub package: String,
+    /// the test scale s
+    pub scale: f64,
+    /// the model
+    pub model: Model,
+    /// a case and quantity per row
+    pub rows: Vec<SimilitudeRow>,
+    /// the "geometry inferred" note of the package, if any
+    pub inferred: Option<String>,
+}
+
 /// Full size run directly against the replica at scale s scaled up (paper section 5: the tests
 /// were quarter scale). Without gravity during the event the two agree exactly; the difference
 /// is the gravity effect.
@@ -582,7 +397,7 @@ pub fn similitude(
     full: &Package,
     tests: &TestsFile,
     model: Model,
-) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
+) -> Result<SimilitudeReport, ValidationError> {
     let o = DropOptions {
         model,
         ..DropOptions::default()
@@ -595,7 +410,7 @@ pub fn similitude_with(
     full: &Package,
     tests: &TestsFile,
     o: &DropOptions,
-) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
+) -> Result<SimilitudeReport, ValidationError> {
     similitude_at(full, tests, o, AccelAt::Cg)
 }
 
@@ -605,19 +420,7 @@ pub fn similitude_at(
     tests: &TestsFile,
     o: &DropOptions,
     at: AccelAt,
-) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
-    similitude_units(full, tests, o, at, UnitSystem::Us)
-}
-
-/// [`similitude_at`], the table in unit system `u`.
-pub fn similitude_units(
-    full: &Package,
-    tests: &TestsFile,
-    o: &DropOptions,
-    at: AccelAt,
-    u: UnitSystem,
-) -> Result<(Vec<SimilitudeRow>, Table), ValidationError> {
-    let model = o.model;
+) -> Result<SimilitudeReport, ValidationError> {
     let cases = plan_cases(full, tests, &TABLE1_IDS)?;
     let s = tests.test_scale();
     let rep = Runner::with_options(full, cases.clone(), s, *o)?
@@ -627,23 +430,6 @@ pub fn similitude_units(
         .reading_at(at)
         .predict_base();
     let mut rows = Vec::new();
-    let mut t = Table::new(
-        format!(
-            "similitude: {} run at full size directly and at scale {s} scaled up ({} model)",
-            full.name,
-            format!("{model:?}").to_lowercase()
-        ),
-        &[
-            "case",
-            "test",
-            "quantity",
-            "unit",
-            "full scale",
-            "scale s scaled up",
-            "difference [%]",
-            "note",
-        ],
-    );
     for ((c, r), fl) in cases.iter().zip(&rep).zip(&fs) {
         for q in Quantity::ALL {
             let a = fl.as_ref().ok().map(|p| q.of(p));
@@ -652,33 +438,9 @@ pub fn similitude_units(
                 (Some(a), Some(b)) => Some(percent_error(b, a)),
                 _ => None,
             };
-            let cell = |v: Option<f64>| match (q, v) {
-                (Quantity::Crush, Some(x)) => crate::table::Cell::Num(
-                    u.length(x * INCH),
-                    Fmt::Fixed(match u {
-                        UnitSystem::Us => 3,
-                        UnitSystem::Si => 2,
-                    }),
-                ),
-                (_, Some(x)) => num(x, 2),
-                (_, None) => Cell::Empty,
-            };
-            t.row(vec![
-                c.test.id.clone().into(),
-                c.kind.describe().into(),
-                q.key().into(),
-                value_unit(q, u).into(),
-                cell(a),
-                cell(b),
-                d.map_or(Cell::Empty, |x| num(x, 2)),
-                if a.is_none() || b.is_none() {
-                    "RUN FAILED".into()
-                } else {
-                    Cell::Empty
-                },
-            ]);
             rows.push(SimilitudeRow {
                 id: c.test.id.clone(),
+                test: c.kind.describe().to_string(),
                 quantity: q,
                 full_scale: a,
                 replica_scaled_up: b,
@@ -686,11 +448,11 @@ pub fn similitude_units(
             });
         }
     }
-    t.note(format!("scale s = {s}"));
-    t.note("decel: the contact force over the weight, z F / (M g) (an accelerometer reading)");
-    t.note(format!("replica scaling: a x {s}, crush / {s}, duration / {s}; exact without gravity, so the difference is gravity's effect (the replica's 1 g is {s} g at full size)"));
-    if let Some(n) = inferred_note(full) {
-        t.note(n);
-    }
-    Ok((rows, t))
+    Ok(SimilitudeReport {
+        package: full.name.clone(),
+        scale: s,
+        model: o.model,
+        rows,
+        inferred: inferred_note(full),
+    })
 }
