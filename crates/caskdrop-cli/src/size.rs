@@ -5,6 +5,7 @@
 use crate::output::{status, FileOut, Plan};
 use crate::{args, output, ModelFlags, Outcome};
 use anyhow::{bail, Context, Result};
+use caskdrop::deck::strengths_deck;
 use caskdrop::deck::{builtin_design, builtin_example, load_deck, load_design, parse_deck};
 use caskdrop::design::Study;
 use caskdrop::pipeline::DropOptions;
@@ -14,7 +15,6 @@ use caskdrop::sizing::{
 };
 use caskdrop::table::{num, q, Cell, Table};
 use caskdrop::units::{Shown, UnitSystem};
-use caskdrop::validation::deck_edit::strengths_deck;
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;

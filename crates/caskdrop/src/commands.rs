@@ -17,6 +17,7 @@ use crate::deck::{
     builtin_example, load_deck, parse_deck, parse_design, read_deck_text, DeckError,
     HISTAR100_NAME, HISTAR100_TOML,
 };
+use crate::deck::{strengths_deck, DeckEditError};
 use crate::design::DesignSpec;
 use crate::dynamics::{Model, Response};
 use crate::package::{End, Package};
@@ -24,7 +25,7 @@ use crate::pipeline::{run_drop, DropError, DropOptions};
 use crate::sizing::{SizingError, SizingResult, SizingSpec, StrengthWindow};
 use crate::validation::calibrate::{CalibrationReport, CalibrationSpec};
 use crate::validation::cross::{default_fit, default_folds, CrossReport};
-use crate::validation::deck_edit::{calibrated_deck, strengths_deck};
+use crate::validation::deck_edit::calibrated_deck;
 use crate::validation::params::ParamName;
 use crate::validation::report::{similitude_at, validate_at, SimilitudeReport, ValidationReport};
 use crate::validation::runner::AccelAt;
@@ -62,6 +63,9 @@ pub enum CommandError {
     /// the sizing cannot run
     #[error(transparent)]
     Sizing(#[from] SizingError),
+    /// the sized deck's text could not be written (the deck's writer, [`crate::deck::DeckEdit`])
+    #[error(transparent)]
+    DeckEdit(#[from] DeckEditError),
     /// a check of the command's own result failed (a bug: please report it)
     #[error("internal: {0}")]
     Internal(String),

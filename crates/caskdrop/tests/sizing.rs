@@ -4,13 +4,13 @@
 //! against an independent design study of the written deck.
 
 use approx::assert_relative_eq;
+use caskdrop::deck::strengths_deck;
 use caskdrop::deck::{load_deck, load_design, parse_deck, parse_design};
 use caskdrop::design::Study;
 use caskdrop::pipeline::DropOptions;
 use caskdrop::sizing::{
     size, zone_strengths, Constraint, EnvelopeSummary, Objective, SizingError, SizingSpec, SpecItem,
 };
-use caskdrop::validation::deck_edit::strengths_deck;
 use std::f64::consts::PI;
 
 const G0: f64 = 9.80665;
