@@ -6,12 +6,12 @@ use crate::output::{status, OutDir, Plan, Printer};
 use crate::{args, output, ModelFlags, Outcome};
 use anyhow::Result;
 use caskdrop::commands::{self, DeckSource, DesignOutput, DesignRun, Progress, Stage};
+use caskdrop::design::DesignVerdict;
+use caskdrop::pipeline::DropOptions;
 use caskdrop::report::design::{
     attachment_table, cases_table, governing_table, monte_carlo_tables, points_table,
     problems_table, tolerance_table, verdict_table,
 };
-use caskdrop::design::DesignVerdict;
-use caskdrop::pipeline::DropOptions;
 use caskdrop::report::html::{report_html, ReportInput};
 use caskdrop::table::{Metadata, Table};
 use caskdrop::units::UnitSystem;

@@ -736,17 +736,19 @@ pub struct SizeOutput {
 }
 
 /// Size a deck's crush strengths ([`SizeSpec`]); `progress` hears each round's news.
-pub fn size(
-    spec: &SizeSpec,
-    progress: &(dyn Fn(&str) + Sync),
-) -> Result<SizeOutput, CommandError> {
+pub fn size(spec: &SizeSpec, progress: &(dyn Fn(&str) + Sync)) -> Result<SizeOutput, CommandError> {
     use crate::design::{check_step, study::check_study, Study};
     use crate::sizing::{zone_strengths, SizingError, SpecItem};
     let deck = spec.deck.read()?;
     let start = std::time::Instant::now();
     check_step(spec.theta_step_deg)?;
     check_study(&deck.package, &deck.design, spec.theta_step_deg)?;
-    let mut study = Study::new(&deck.package, &deck.design, spec.theta_step_deg, spec.options)?;
+    let mut study = Study::new(
+        &deck.package,
+        &deck.design,
+        spec.theta_step_deg,
+        spec.options,
+    )?;
     if let Some(degs) = &spec.angles {
         study = study.only_angles(degs).map_err(|e| SizingError::Spec {
             item: SpecItem::Angles,
@@ -798,7 +800,11 @@ fn sized_text(
         })
     };
     let mut header = h.lines.clone();
-    header.push(format!("Sized from {}: {}", deck.name, r.objective.describe()));
+    header.push(format!(
+        "Sized from {}: {}",
+        deck.name,
+        r.objective.describe()
+    ));
     header.push(format!(
         "Full study at the sized strengths: peak g {:.2} g at {} (limit {:.1} g), deepest crush {:.1} % of the available at {}; design verdict {}",
         a.peak_g,

@@ -4,7 +4,7 @@
 use super::range::TEMPERATURE;
 use super::raw::{F, S};
 use super::{a_type, read_deck_file, toml_error, Ctx, DeckError, HISTAR100_NAME, HISTAR100_TOML};
-use crate::design::{DesignSpec, ZoneCoupling, ZoneFactors};
+use crate::design::{DesignSpec, Distribution, ZoneCoupling, ZoneFactors};
 use crate::units::{parse_quantity, Quantity};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -220,15 +220,45 @@ fn dist(
     x: &Spanned<RawDist>,
     field: &str,
     q: Option<Quantity>,
-) -> Result<crate::design::Distribution, DeckError> {
-    use crate::design::Distribution;
-    let r = x.get_ref();
-    let at = x.span().start;
-    let expected = match q {
-        Some(q) => q.expected().to_string(),
-        None => "a plain number (a factor, 1 = nominal)".to_string(),
+) -> Result<Distribution, DeckError> {
+    let reader = DistReader {
+        ctx,
+        r: x.get_ref(),
+        at: x.span().start,
+        field,
+        q,
     };
-    let val = |v: &Option<Spanned<toml::Value>>, n: &str| -> Result<Option<f64>, DeckError> {
+    let d = reader.distribution()?;
+    reader.check_draws(&d)?;
+    d.validate(field)
+        .map_err(|e| ctx.err(reader.at, field, None, e.to_string()))?;
+    Ok(d)
+}
+
+/// A distribution table being read: the table as written, where it starts, its field (e.g.
+/// `design.monte_carlo.crush`) and the quantity of its values (None: plain factors).
+struct DistReader<'a> {
+    ctx: &'a Ctx<'a>,
+    r: &'a RawDist,
+    at: usize,
+    field: &'a str,
+    q: Option<Quantity>,
+}
+
+impl DistReader<'_> {
+    /// What a value of the distribution is, for the messages.
+    fn expected(&self) -> String {
+        match self.q {
+            Some(q) => q.expected().to_string(),
+            None => "a plain number (a factor, 1 = nominal)".to_string(),
+        }
+    }
+
+    /// Key `n`'s value, when written: a plain number for factors, a quantity with its unit
+    /// (angles in deg) otherwise; finite.
+    fn val(&self, v: &Option<Spanned<toml::Value>>, n: &str) -> Result<Option<f64>, DeckError> {
+        let (ctx, field, q) = (self.ctx, self.field, self.q);
+        let expected = self.expected();
         let f = format!("{field}.{n}");
         let Some(v) = v else { return Ok(None) };
         let shown = ctx.text(v.span());
@@ -262,8 +292,11 @@ fn dist(
             ));
         }
         Ok(Some(x))
-    };
-    let need = |v: Option<f64>, n: &str| {
+    }
+
+    /// A value the distribution needs: missing is an error at the distribution.
+    fn need(&self, v: Option<f64>, n: &str) -> Result<f64, DeckError> {
+        let (ctx, r, at, field) = (self.ctx, self.r, self.at, self.field);
         v.ok_or_else(|| {
             ctx.err(
                 at,
@@ -272,9 +305,11 @@ fn dist(
                 format!("missing; the {} distribution needs {n}", r.dist.get_ref()),
             )
         })
-    };
-    // an error at key `n` (at the distribution when the key is not written)
-    let bad = |n: &str, message: String| {
+    }
+
+    /// An error at key `n` (at the distribution when the key is not written).
+    fn bad(&self, n: &str, message: String) -> DeckError {
+        let (ctx, r, at, field) = (self.ctx, self.r, self.at, self.field);
         let v = match n {
             "value" => &r.value,
             "mean" => &r.mean,
@@ -288,95 +323,108 @@ fn dist(
             v.as_ref().and_then(|v| ctx.text(v.span())),
             message,
         )
-    };
-    let d = match r.dist.get_ref().as_str() {
-        "fixed" => Distribution::Fixed {
-            value: need(val(&r.value, "value")?, "value")?,
-        },
-        "normal" => {
-            let mean = need(val(&r.mean, "mean")?, "mean")?;
-            let sd = need(val(&r.sd, "sd")?, "sd")?;
-            if sd < 0.0 {
-                return Err(bad(
-                    "sd",
-                    "the standard deviation must not be negative".into(),
-                ));
-            }
-            let min = val(&r.min, "min")?.unwrap_or(mean - 4.0 * sd);
-            let max = val(&r.max, "max")?.unwrap_or(mean + 4.0 * sd);
-            if mean < min {
-                return Err(bad(
-                    "min",
-                    format!("min = {min} is above the mean {mean}; expected min <= mean <= max"),
-                ));
-            }
-            if mean > max {
-                return Err(bad(
-                    "max",
-                    format!("max = {max} is below the mean {mean}; expected min <= mean <= max"),
-                ));
-            }
-            Distribution::Normal { mean, sd, min, max }
-        }
-        "uniform" => {
-            let min = need(val(&r.min, "min")?, "min")?;
-            let max = need(val(&r.max, "max")?, "max")?;
-            if min > max {
-                return Err(bad(
-                    "max",
-                    format!("max = {max} is below min = {min}; expected min <= max"),
-                ));
-            }
-            Distribution::Uniform { min, max }
-        }
-        other => {
-            return Err(ctx.err(
-                r.dist.span().start,
-                &format!("{field}.dist"),
-                Some(format!("\"{other}\"")),
-                "expected \"normal\", \"uniform\" or \"fixed\"",
-            ))
-        }
-    };
-    // the key that holds the smallest and the largest draw
-    let (lo_key, hi_key) = match d {
-        Distribution::Fixed { .. } => ("value", "value"),
-        Distribution::Normal { sd: 0.0, .. } => ("mean", "mean"),
-        _ => ("min", "max"),
-    };
-    match q {
-        None if d.lower() <= 0.0 => {
-            return Err(bad(
-                lo_key,
-                format!(
-                    "the factor can be drawn as low as {}; a crush or weight factor must stay positive: expected a smallest draw above 0",
-                    d.lower()
-                ),
-            ))
-        }
-        Some(_) if d.lower() < 0.0 => {
-            return Err(bad(
-                lo_key,
-                format!(
-                    "the drop angle can be drawn as low as {} deg; expected angles within [0, 90] deg",
-                    d.lower()
-                ),
-            ))
-        }
-        Some(_) if d.upper() > 90.0 => {
-            return Err(bad(
-                hi_key,
-                format!(
-                    "the drop angle can be drawn as high as {} deg; expected angles within [0, 90] deg",
-                    d.upper()
-                ),
-            ))
-        }
-        _ => {}
     }
-    d.validate(field)
-        .map_err(|e| ctx.err(at, field, None, e.to_string()))?;
-    Ok(d)
+
+    /// The distribution the table declares: fixed, normal (bounds mean -/+ 4 sd unless given)
+    /// or uniform.
+    fn distribution(&self) -> Result<Distribution, DeckError> {
+        let (ctx, r, field) = (self.ctx, self.r, self.field);
+        let d = match r.dist.get_ref().as_str() {
+            "fixed" => Distribution::Fixed {
+                value: self.need(self.val(&r.value, "value")?, "value")?,
+            },
+            "normal" => {
+                let mean = self.need(self.val(&r.mean, "mean")?, "mean")?;
+                let sd = self.need(self.val(&r.sd, "sd")?, "sd")?;
+                if sd < 0.0 {
+                    return Err(
+                        self.bad("sd", "the standard deviation must not be negative".into())
+                    );
+                }
+                let min = self.val(&r.min, "min")?.unwrap_or(mean - 4.0 * sd);
+                let max = self.val(&r.max, "max")?.unwrap_or(mean + 4.0 * sd);
+                if mean < min {
+                    return Err(self.bad(
+                        "min",
+                        format!(
+                            "min = {min} is above the mean {mean}; expected min <= mean <= max"
+                        ),
+                    ));
+                }
+                if mean > max {
+                    return Err(self.bad(
+                        "max",
+                        format!(
+                            "max = {max} is below the mean {mean}; expected min <= mean <= max"
+                        ),
+                    ));
+                }
+                Distribution::Normal { mean, sd, min, max }
+            }
+            "uniform" => {
+                let min = self.need(self.val(&r.min, "min")?, "min")?;
+                let max = self.need(self.val(&r.max, "max")?, "max")?;
+                if min > max {
+                    return Err(self.bad(
+                        "max",
+                        format!("max = {max} is below min = {min}; expected min <= max"),
+                    ));
+                }
+                Distribution::Uniform { min, max }
+            }
+            other => {
+                return Err(ctx.err(
+                    r.dist.span().start,
+                    &format!("{field}.dist"),
+                    Some(format!("\"{other}\"")),
+                    "expected \"normal\", \"uniform\" or \"fixed\"",
+                ))
+            }
+        };
+        Ok(d)
+    }
+
+    /// The draws stay in range: factors above 0, angles within [0, 90] deg; the error is at the
+    /// key that holds the smallest or largest draw.
+    fn check_draws(&self, d: &Distribution) -> Result<(), DeckError> {
+        let q = self.q;
+        let (lo_key, hi_key) = match *d {
+            Distribution::Fixed { .. } => ("value", "value"),
+            Distribution::Normal { sd: 0.0, .. } => ("mean", "mean"),
+            _ => ("min", "max"),
+        };
+        match q {
+            None if d.lower() <= 0.0 => {
+                return Err(self.bad(
+                    lo_key,
+                    format!(
+                        "the factor can be drawn as low as {}; a crush or weight factor must stay positive: expected a smallest draw above 0",
+                        d.lower()
+                    ),
+                ))
+            }
+            Some(_) if d.lower() < 0.0 => {
+                return Err(self.bad(
+                    lo_key,
+                    format!(
+                        "the drop angle can be drawn as low as {} deg; expected angles within [0, 90] deg",
+                        d.lower()
+                    ),
+                ))
+            }
+            Some(_) if d.upper() > 90.0 => {
+                return Err(self.bad(
+                    hi_key,
+                    format!(
+                        "the drop angle can be drawn as high as {} deg; expected angles within [0, 90] deg",
+                        d.upper()
+                    ),
+                ))
+            }
+            _ => {}
+        }
+        Ok(())
+    }
 }
 
 /// Read a deck file's `[design]` table.

@@ -455,8 +455,25 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
         };
         return ctx.err(off, "deck", None, format!("not valid TOML: {msg}"));
     }
-    // the table the error is in: the last table header ([a.b] or [[a.b]]) up to the error's
-    // line (a line of a multi-line array may also start with '[')
+    let (table, path, on_header) = error_place(src, off);
+    let (field, missing) = error_field(&msg, &table, &path, on_header);
+    let hint = error_hint(&msg, &field, &missing);
+    let value = if msg.starts_with("missing field") || msg.starts_with("unknown field") {
+        None
+    } else {
+        src[off..]
+            .get(..e.span().map_or(0, |s| s.end.saturating_sub(s.start)))
+            .map(|v| v.trim().to_string())
+            .filter(|v| !v.is_empty() && !v.contains('\n'))
+    };
+    ctx.err(off, &field, value, format!("{msg}{hint}"))
+}
+
+/// Where in the deck a structural error at offset `off` is: the table it is in (the last table
+/// header, `[a.b]` or `[[a.b]]` with its index, up to the error's line), the path of the value
+/// within that table ([`value_path`]) and whether the error is on the header line itself.
+fn error_place(src: &str, off: usize) -> (String, String, bool) {
+    // a line of a multi-line array may also start with '['
     let line_start = src[..off].rfind('\n').map_or(0, |i| i + 1);
     let line_end = src[off..].find('\n').map_or(src.len(), |i| off + i);
     let uncomment = |l: &str| l.split('#').next().unwrap_or("").trim().to_string();
@@ -500,6 +517,13 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
     } else {
         value_path(src, body_start.min(off), off)
     };
+    (table, path, on_header)
+}
+
+/// The dotted field a structural error `msg` concerns, from its `table` and `path` (the missing
+/// or unknown key appended; a misspelt header named up to its unknown part), and the missing
+/// key, if that is the error.
+fn error_field(msg: &str, table: &str, path: &str, on_header: bool) -> (String, Option<String>) {
     let quoted = |prefix: &str| {
         msg.strip_prefix(prefix)
             .and_then(|r| r.split('`').next())
@@ -525,14 +549,20 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
                 .map_or(parts.len(), |i| i + 1);
             parts[..n].join(".")
         }
-        (Some(m), _) | (None, Some(m)) => join(&[&table, &path, m]),
-        (None, None) => join(&[&table, &path]),
+        (Some(m), _) | (None, Some(m)) => join(&[table, path, m]),
+        (None, None) => join(&[table, path]),
     };
     let field = if field.is_empty() {
         "deck".to_string()
     } else {
         field
     };
+    (field, missing)
+}
+
+/// What to add to a structural error `msg` about `field`: how the value is written (a name in
+/// quotes, a quantity with its unit, a plain number), or what a `missing` field holds.
+fn error_hint(msg: &str, field: &str, missing: &Option<String>) -> String {
     // the fields whose strings are names or words, not quantities with a unit
     let plain = [
         ("name", "\"E\""),
@@ -547,7 +577,7 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
     ];
     let last = field.rsplit('.').next().unwrap_or("");
     let word = plain.iter().find(|(k, _)| *k == last);
-    let hint = if let (true, Some((k, eg))) = (
+    if let (true, Some((k, eg))) = (
         msg.starts_with("invalid type") && msg.contains("expected a string"),
         word,
     ) {
@@ -560,16 +590,7 @@ fn toml_error(ctx: &Ctx, e: &toml::de::Error) -> DeckError {
         missing_hint(m)
     } else {
         String::new()
-    };
-    let value = if msg.starts_with("missing field") || msg.starts_with("unknown field") {
-        None
-    } else {
-        src[off..]
-            .get(..e.span().map_or(0, |s| s.end.saturating_sub(s.start)))
-            .map(|v| v.trim().to_string())
-            .filter(|v| !v.is_empty() && !v.contains('\n'))
-    };
-    ctx.err(off, &field, value, format!("{msg}{hint}"))
+    }
 }
 
 /// Read and parse a deck file.

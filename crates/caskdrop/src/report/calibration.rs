@@ -167,7 +167,6 @@ pub fn calibration_sensitivity_table(r: &CalibrationReport) -> Table {
     t
 }
 
-
 /// Every table of a calibration, in the order printed: the fitted values, the residuals, the
 /// sensitivities, Table 1 before and after.
 pub fn calibration_tables(r: &CalibrationReport, u: UnitSystem) -> Vec<Table> {

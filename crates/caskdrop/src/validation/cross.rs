@@ -272,9 +272,7 @@ pub fn loo_summary(folds: &[FoldResult]) -> Vec<LooSummary> {
         .collect()
 }
 
-impl CrossReport {
-
-}
+impl CrossReport {}
 
 #[cfg(test)]
 mod tests {
