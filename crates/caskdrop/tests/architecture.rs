@@ -378,3 +378,31 @@ fn the_library_names_no_command_line_flag() {
         found.join("\n")
     );
 }
+
+#[test]
+fn only_the_deck_module_reads_or_writes_the_deck_text() {
+    // the deck's layout (its TOML keys and tables) is known to deck/ alone: the reader
+    // (deck/raw.rs and the section readers) and the writer (deck/edit.rs, which calibration and
+    // sizing call); no other file parses or edits TOML
+    let deck = src_dir().join("deck");
+    let mut found = Vec::new();
+    for f in rust_files(&src_dir()) {
+        if f.starts_with(&deck) {
+            continue;
+        }
+        let c = code(&std::fs::read_to_string(&f).expect("read"));
+        for needle in ["toml::", "toml_edit", "DocumentMut"] {
+            if c.contains(needle) {
+                found.push(format!("{}: {needle}", f.display()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "the deck text is read or written outside deck/ (use crate::deck::DeckEdit):\n{}",
+        found.join("\n")
+    );
+    // and the check reads what it should: the writer is where it is said to be
+    let edit = code(&std::fs::read_to_string(deck.join("edit.rs")).expect("deck/edit.rs"));
+    assert!(edit.contains("toml_edit::") && edit.contains("\"crush_strength\""));
+}

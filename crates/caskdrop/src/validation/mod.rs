@@ -7,7 +7,8 @@
 //! * [`report`]: Table 1 side by side (caskdrop, the paper, measured, errors) and the similitude
 //!   table (full scale run directly against the scaled-up replica).
 //! * [`params`], [`lm`], [`calibrate`], [`deck_edit`]: least-squares fit of named deck parameters
-//!   to the measurements, and the calibrated deck written back with its comments.
+//!   to the measurements, and the calibrated deck written back with its comments (by the deck's
+//!   writer, [`crate::deck::DeckEdit`]).
 //!
 //! ```no_run
 //! use caskdrop::validation::{report::validate, tests_file::TestsFile};
