@@ -6,11 +6,12 @@ use std::path::PathBuf;
 use crate::output::{self, status, FileOut, Plan};
 use crate::{args, Outcome};
 use anyhow::Result;
-use caskdrop::accelerogram::{AnalysisOptions, FilterSpec, ImportOptions};
-use caskdrop::commands::{self, AccelOutput, AccelSpec, CommandError};
+use caskdrop::commands::{
+    self, AccelOutput, AccelSpec, AnalysisOptions, CommandError, FilterSpec, ImportOptions,
+};
 use caskdrop::report::accel::{accel_svg, accel_text};
-use caskdrop::table::{sha256_hex, utc_now};
-use caskdrop::units::UnitSystem;
+use caskdrop::report::table::{sha256_hex, utc_now};
+use caskdrop::UnitSystem;
 
 /// The record and how to read, filter and scale it (shared by `accel` and `compare`).
 #[derive(Debug, Clone, clap::Args)]

@@ -2,8 +2,8 @@
 //! in range) when the command line is read, and clap's error names the flag and the value
 //! (`invalid value '0' for '--every <EVERY>': ...`, exit code 2).
 
-use caskdrop::design::{check_step, DesignError};
-use caskdrop::units::{parse_quantity, Quantity, G0};
+use caskdrop::commands::check_step;
+use caskdrop::{parse_quantity, DesignError, Quantity, G0};
 
 /// Largest `fd --steps` (the F-d curve at 100,000 increments takes seconds).
 pub const MAX_STEPS: usize = 100_000;

@@ -9,10 +9,9 @@ use crate::output::{self, status, FileOut, Plan};
 use crate::Outcome;
 use anyhow::Result;
 use caskdrop::commands::{self, CompareSpec, DeckSource};
-use caskdrop::pipeline::DropOptions;
 use caskdrop::report::compare::{compare_output_table, compare_svg};
-use caskdrop::units::UnitSystem;
 use caskdrop::report::model_text;
+use caskdrop::{DropOptions, UnitSystem};
 
 /// Arguments of `caskdrop compare`.
 #[derive(Debug, Clone, clap::Args)]

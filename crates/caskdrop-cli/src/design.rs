@@ -5,16 +5,15 @@
 use crate::output::{status, OutDir, Plan, Printer};
 use crate::{args, output, ModelFlags, Outcome};
 use anyhow::Result;
-use caskdrop::commands::{self, DeckSource, DesignOutput, DesignRun, Progress, Stage};
-use caskdrop::report::design::{
-    attachment_table, cases_table, governing_table, monte_carlo_tables, points_table,
-    problems_table, tolerance_table, verdict_table,
+use caskdrop::commands::{
+    self, DeckSource, DesignOutput, DesignRun, DesignVerdict, Progress, ReportRun, Stage,
 };
-use caskdrop::design::DesignVerdict;
-use caskdrop::pipeline::DropOptions;
+use caskdrop::report::design::{
+    design_tables, envelope_json, monte_carlo_samples_json, verdict_line,
+};
 use caskdrop::report::html::{report_html, ReportInput};
-use caskdrop::table::{Metadata, Table};
-use caskdrop::units::UnitSystem;
+use caskdrop::report::table::Metadata;
+use caskdrop::{DropOptions, Table, UnitSystem};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use std::io::IsTerminal;
@@ -136,6 +135,23 @@ impl Progress for Bars {
     }
 }
 
+/// The design study the arguments ask for.
+fn design_run(
+    deck: &Option<PathBuf>,
+    a: &StudyArgs,
+    u: UnitSystem,
+    report_data: bool,
+) -> Result<DesignRun> {
+    Ok(DesignRun {
+        deck: deck.clone().map_or(DeckSource::Builtin, DeckSource::File),
+        theta_step_deg: a.theta_step,
+        monte_carlo: a.samples.map(|n| (n, a.seed)),
+        options: options(&a.model)?,
+        units: u,
+        report_data,
+    })
+}
+
 /// Run the study through the library's command (one call), with progress bars.
 fn compute(
     deck: &Option<PathBuf>,
@@ -143,15 +159,31 @@ fn compute(
     u: UnitSystem,
     report_data: bool,
 ) -> Result<DesignOutput> {
-    let run = DesignRun {
-        deck: deck.clone().map_or(DeckSource::Builtin, DeckSource::File),
-        theta_step_deg: a.theta_step,
-        monte_carlo: a.samples.map(|n| (n, a.seed)),
-        options: options(&a.model)?,
-        units: u,
-        report_data,
-    };
-    Ok(commands::design(&run, &Bars::default())?)
+    Ok(commands::design(
+        &design_run(deck, a, u, report_data)?,
+        &Bars::default(),
+    )?)
+}
+
+/// The tables `caskdrop design` prints (it writes them all).
+const PRINTED: [&str; 6] = [
+    "verdict",
+    "governing",
+    "tolerance",
+    "attachment",
+    "monte_carlo",
+    "exceedance",
+];
+
+/// envelope.json of a study's output.
+fn envelope_json_of(c: &DesignOutput, meta: &Metadata) -> Result<String> {
+    Ok(serde_json::to_string(&envelope_json(
+        &c.study,
+        &c.envelope,
+        &c.verdict,
+        &c.attachment,
+        meta,
+    ))?)
 }
 
 /// Write a table as NAME.csv and NAME.json, both with the run's metadata.
@@ -160,33 +192,6 @@ fn write_table(dir: &OutDir, name: &str, t: &Table, meta: &Metadata) -> Result<(
     dir.write(
         &format!("{name}.json"),
         t.to_json_text(Some(meta)).as_bytes(),
-    )
-}
-
-/// envelope.json: the metadata, the units (SI), the case list the points refer to by index, the
-/// sweep angles, the envelope and the verdict by criterion.
-fn envelope_json(c: &DesignOutput, meta: &Metadata) -> Result<String> {
-    let (verdict, attachment) = (&c.verdict, &c.attachment);
-    Ok(serde_json::to_string(&serde_json::json!({
-        "metadata": meta,
-        "units": "SI: lengths m, times s, masses kg, forces N, temperatures K, angles deg (theta_deg); decelerations g (contact force over weight at the CG)",
-        "cases": c.study.cases,
-        "angles": c.study.angles,
-        "theta_step_deg": c.study.theta_step_deg,
-        "verdict": verdict,
-        "attachment": attachment,
-        "envelope": c.envelope,
-    }))?)
-}
-
-/// The verdict line, with the envelope's size.
-fn verdict_line(c: &DesignOutput) -> String {
-    let v = &c.verdict;
-    format!(
-        "VERDICT: {} ({} design points; {} drops run with the slapdown-critical search)",
-        if v.pass { "PASS" } else { "FAIL" },
-        c.envelope.points.len(),
-        c.drops_run
     )
 }
 
@@ -212,46 +217,38 @@ pub fn run_design(a: &DesignArgs, u: UnitSystem) -> Result<Outcome> {
     let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
     let c = compute(&a.deck, &a.study, u, false)?;
     let (study, env) = (&c.study, &c.envelope);
-    let gov = governing_table(study, env, u);
-    let tol = tolerance_table(study, env, u);
-    let att_t = attachment_table(study, env, &c.attachment, u);
-    let ver_t = verdict_table(study, &c.verdict);
-    let mc_t = c
-        .monte_carlo
-        .as_ref()
-        .map(|r| monte_carlo_tables(study, r, u));
+    let tables = design_tables(
+        study,
+        env,
+        &c.attachment,
+        &c.verdict,
+        c.monte_carlo.as_ref(),
+        u,
+    );
     if let Some(dir) = dir {
-        write_table(&dir, "verdict", &ver_t, &meta)?;
-        write_table(&dir, "cases", &cases_table(study, u), &meta)?;
-        write_table(&dir, "points", &points_table(study, env, u), &meta)?;
-        write_table(&dir, "problems", &problems_table(study, env, u), &meta)?;
-        write_table(&dir, "governing", &gov, &meta)?;
-        write_table(&dir, "tolerance", &tol, &meta)?;
-        write_table(&dir, "attachment", &att_t, &meta)?;
-        if let (Some(ts), Some(r)) = (&mc_t, &c.monte_carlo) {
-            write_table(&dir, "monte_carlo", &ts[0], &meta)?;
-            write_table(&dir, "exceedance", &ts[1], &meta)?;
+        for (name, t) in &tables {
+            write_table(&dir, name, t, &meta)?;
+        }
+        if let Some(r) = &c.monte_carlo {
             dir.write(
                 "monte_carlo_samples.json",
-                serde_json::to_string(&serde_json::json!({
-                    "metadata": meta,
-                    "units": "SI: crush m, theta deg; peak g (contact force over weight at the CG)",
-                    "samples": r.samples,
-                }))?
-                .as_bytes(),
+                serde_json::to_string(&monte_carlo_samples_json(r, &meta))?.as_bytes(),
             )?;
         }
-        dir.write("envelope.json", envelope_json(&c, &meta)?.as_bytes())?;
+        dir.write("envelope.json", envelope_json_of(&c, &meta)?.as_bytes())?;
         dir.commit()?;
     }
     let out = Printer::Stdout;
-    for t in [&ver_t, &gov, &tol, &att_t]
-        .into_iter()
-        .chain(mc_t.iter().flatten())
-    {
-        writeln!(out, "{}", t.to_text())?;
+    for (name, t) in &tables {
+        if PRINTED.contains(&name.as_str()) {
+            writeln!(out, "{}", t.to_text())?;
+        }
     }
-    writeln!(out, "{}", verdict_line(&c))?;
+    writeln!(
+        out,
+        "{}",
+        verdict_line(&c.verdict, env.points.len(), c.drops_run)
+    )?;
     if let Some(d) = &a.out {
         status(&format!(
             "wrote {}: verdict, cases, points, problems, governing, tolerance, attachment{} (.csv, .json), envelope.json (SI)",
@@ -272,38 +269,26 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
         .input("deck", a.deck.as_deref())
         .folder("--out", Some(&a.out))
         .check()?;
-    let (deck_text, source) = crate::deck_source(a.deck.as_deref())?;
     let meta = crate::metadata(
         a.deck.as_deref(),
         &caskdrop::report::model_text(&a.study.model.model()?),
         u,
     )?;
     let dir = OutDir::prepare(&a.out)?;
-    // the study, its governing drops and the key-angle curves, computed once
-    let c = compute(&a.deck, &a.study, u, true)?;
+    // the study, its governing drops, the key-angle curves, Table 1 against this deck and the
+    // strength window, each computed once
+    let run = ReportRun {
+        design: design_run(&a.deck, &a.study, u, true)?,
+    };
+    let r = commands::report(&run, &Bars::default())?;
+    let c = &r.design;
     let key = c
         .key_curves
         .as_ref()
-        .ok_or_else(|| anyhow::anyhow!("internal: the design command returned no key curves"))?;
-    // Table 1 of the paper against this deck (it needs the deck's geometry to fit the tests'
-    // angles; otherwise the report says why it has no validation table)
-    let opts = options(&a.study.model)?;
-    let validation = caskdrop::validation::tests_file::TestsFile::builtin()
-        .and_then(|tests| {
-            caskdrop::validation::report::validate_with(&c.deck.package, &tests, &opts)
-        })
-        .map(|r| vec![r.table(u)]);
-    if let Err(e) = &validation {
+        .ok_or_else(|| anyhow::anyhow!("internal: the report command returned no key curves"))?;
+    if let Err(e) = &r.validation {
         status(&format!("note: no validation table in the report: {e}"));
     }
-    // the strength window: a common factor on every zone's strength, on the same study (the
-    // special angles and every 5 deg, each distinct case once)
-    let window = caskdrop::sizing::strength_window(
-        &c.study,
-        &caskdrop::sizing::window::default_factors(),
-        caskdrop::sizing::Margins::default(),
-        5f64.max(c.study.theta_step_deg),
-    )?;
     let input = ReportInput {
         study: &c.study,
         envelope: &c.envelope,
@@ -311,15 +296,15 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
         key_curves: key,
         governing_runs: &c.governing,
         monte_carlo: c.monte_carlo.as_ref(),
-        validation: validation.as_ref().ok().map(Vec::as_slice),
-        source: &source,
+        validation: r.validation.as_ref().ok(),
+        source: &c.deck.name,
         command,
         version: env!("CARGO_PKG_VERSION"),
         units: u,
         verdict: &c.verdict,
         metadata: &meta,
-        deck_text: &deck_text,
-        window: Some(&window),
+        deck_text: &c.deck.text,
+        window: Some(&r.window),
     };
     let report = report_html(&input)?;
     dir.write("report.html", report.html.as_bytes())?;
@@ -329,9 +314,13 @@ pub fn run_report(a: &ReportArgs, u: UnitSystem, command: &str) -> Result<Outcom
     for (name, svg) in &report.plots {
         dir.write(&format!("{name}.svg"), svg.as_bytes())?;
     }
-    dir.write("envelope.json", envelope_json(&c, &meta)?.as_bytes())?;
+    dir.write("envelope.json", envelope_json_of(c, &meta)?.as_bytes())?;
     dir.commit()?;
-    writeln!(Printer::Stdout, "{}", verdict_line(&c))?;
+    writeln!(
+        Printer::Stdout,
+        "{}",
+        verdict_line(&c.verdict, c.envelope.points.len(), c.drops_run)
+    )?;
     status(&format!(
         "wrote {}: report.html, {} tables (.csv, .json), {} plots (.svg)",
         a.out.display(),

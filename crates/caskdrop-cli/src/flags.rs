@@ -5,8 +5,8 @@
 //! checks a value against the deck.
 
 use caskdrop::commands::CommandError;
-use caskdrop::design::DesignError;
-use caskdrop::validation::{Setting, ValidationError};
+use caskdrop::commands::{Setting, ValidationError};
+use caskdrop::DesignError;
 
 /// The flag that gives a validation or calibration setting.
 pub fn setting_flag(s: Setting) -> &'static str {
@@ -31,11 +31,17 @@ fn flagged(e: &(dyn std::error::Error + 'static)) -> String {
     if let Some(DesignError::Step { step, reason }) = step {
         return format!("--theta-step {step}: {reason}");
     }
+    let validation =
+        e.downcast_ref::<ValidationError>()
+            .or(match e.downcast_ref::<CommandError>() {
+                Some(CommandError::Validation(v)) => Some(v),
+                _ => None,
+            });
     if let Some(ValidationError::BadOption {
         setting,
         value,
         expected,
-    }) = e.downcast_ref::<ValidationError>()
+    }) = validation
     {
         return format!(
             "{} '{value}' ({setting}): {expected}",
@@ -56,7 +62,7 @@ mod tests {
 
     #[test]
     fn the_library_names_the_quantity_and_the_cli_its_flag() {
-        let e = caskdrop::design::check_step(7.0).unwrap_err();
+        let e = caskdrop::commands::check_step(7.0).unwrap_err();
         let lib = e.to_string();
         assert!(
             lib.starts_with("sweep step of the drop angle 7 deg"),
@@ -64,9 +70,7 @@ mod tests {
         );
         let cli = message(&anyhow::Error::new(e));
         assert!(cli.starts_with("--theta-step 7: 90 deg is not"), "{cli}");
-        let e = "K"
-            .parse::<caskdrop::validation::params::TieSpec>()
-            .unwrap_err();
+        let e = "K".parse::<caskdrop::commands::TieSpec>().unwrap_err();
         assert!(!e.to_string().contains("--"), "{e}");
         let cli = message(&anyhow::Error::new(e));
         assert!(

@@ -7,14 +7,10 @@
 
 use anyhow::Result;
 use caskdrop::commands::{self, CheckSpec, DeckSource, DropSpec, FdSpec};
-use caskdrop::deck::HISTAR100_NAME;
-use caskdrop::dynamics::{Friction, Model};
-use caskdrop::package::End;
-use caskdrop::pipeline::{DropOptions, FrictionSpec};
 use caskdrop::report::drop::{accelerogram_csv, drop_table, history_csv, ACCELEROGRAM_RATE_HZ};
 use caskdrop::report::fd::{check_tables, fd_table};
 use caskdrop::report::table::Metadata;
-use caskdrop::units::UnitSystem;
+use caskdrop::{DropOptions, End, Friction, FrictionSpec, Model, UnitSystem};
 use clap::{Parser, Subcommand, ValueEnum};
 use output::{status, FileOut, OutDir, Plan, Printer};
 use std::path::PathBuf;
@@ -246,16 +242,7 @@ fn main() {
 
 /// The deck's text and the name it is reported under (the file, or the built-in example).
 pub fn deck_source(deck: Option<&std::path::Path>) -> Result<(String, String)> {
-    Ok(match deck {
-        Some(path) => (
-            caskdrop::deck::read_deck_text(path)?,
-            path.display().to_string(),
-        ),
-        None => (
-            caskdrop::deck::HISTAR100_TOML.to_string(),
-            HISTAR100_NAME.to_string(),
-        ),
-    })
+    Ok(source(&deck.map(std::path::Path::to_path_buf)).text()?)
 }
 
 /// The command line as run, with the program named `caskdrop`.

@@ -3,18 +3,18 @@
 
 use crate::output::{self, status, FileOut, OutDir, Plan, Printer};
 use crate::{ModelFlags, Outcome};
-use anyhow::{bail, Context, Result};
-use caskdrop::deck::{parse_deck, HISTAR100_NAME, HISTAR100_TOML};
-use caskdrop::package::Package;
-use caskdrop::pipeline::DropOptions;
-use caskdrop::units::UnitSystem;
-use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
-use caskdrop::validation::cross::{cross_validate, default_fit, default_folds, parse_folds};
-use caskdrop::validation::deck_edit::calibrated_deck;
-use caskdrop::validation::params::{ParamName, TieSpec};
-use caskdrop::validation::report::{similitude_units, validate_at};
-use caskdrop::validation::runner::AccelAt;
-use caskdrop::validation::tests_file::TestsFile;
+use anyhow::{bail, Result};
+use caskdrop::commands::{
+    self, AccelAt, CalibrateSpec, CalibrationSpec, CrossSpec, DeckHeader, DeckSource, Folds,
+    ParamName, TestsSource, TieSpec, ValidateSpec, Weights,
+};
+use caskdrop::report::calibration::{calibration_json, calibration_tables};
+use caskdrop::report::model_text;
+use caskdrop::report::validation::{
+    band_table, cross_cases_table, cross_folds_table, cross_json, cross_loo_table, cross_tables,
+    similitude_table, validation_json, validation_markdown, validation_table,
+};
+use caskdrop::{DropOptions, Model, UnitSystem};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
@@ -55,8 +55,8 @@ pub struct ValidateArgs {
     cross: bool,
     /// with --cross: the fitted cases of each fold, '+'-joined, folds comma-separated (default:
     /// leave one case out, then A+C)
-    #[arg(long, requires = "cross")]
-    folds: Option<String>,
+    #[arg(long, requires = "cross", value_parser = |s: &str| s.parse::<Folds>())]
+    folds: Option<Folds>,
     /// with --cross: parameters fitted on each fold (default: every zone's crush strength and
     /// dynamic.b)
     #[arg(long, value_delimiter = ',', requires = "cross", value_parser = |s: &str| s.parse::<ParamName>())]
@@ -125,28 +125,16 @@ pub struct CalibrateArgs {
     report: Option<PathBuf>,
 }
 
-fn load_deck_text(deck: &Option<PathBuf>) -> Result<(Package, String, String)> {
-    match deck {
-        Some(path) => {
-            let src = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let name = path.display().to_string();
-            let p = parse_deck(&src, &name, path.parent())?;
-            Ok((p, src, name))
-        }
-        None => Ok((
-            parse_deck(HISTAR100_TOML, HISTAR100_NAME, None)?,
-            HISTAR100_TOML.to_string(),
-            HISTAR100_NAME.to_string(),
-        )),
-    }
+/// The deck a command reads: the file given, else the built-in example.
+fn deck_of(deck: &Option<PathBuf>) -> DeckSource {
+    deck.clone().map_or(DeckSource::Builtin, DeckSource::File)
 }
 
-fn load_tests(tests: &Option<PathBuf>) -> Result<TestsFile> {
-    Ok(match tests {
-        Some(p) => TestsFile::load(p)?,
-        None => TestsFile::builtin()?,
-    })
+/// The tests a command reads: the file given, else Table 1.
+fn tests_of(tests: &Option<PathBuf>) -> TestsSource {
+    tests
+        .clone()
+        .map_or(TestsSource::Builtin, TestsSource::File)
 }
 
 /// Run `caskdrop validate`.
@@ -156,144 +144,113 @@ pub fn run_validate(a: &ValidateArgs, u: UnitSystem) -> Result<Outcome> {
         .input("--tests", a.tests.as_deref())
         .folder("--out", a.out.as_deref())
         .check()?;
-    let (p, _, _) = load_deck_text(&a.deck)?;
-    let tests = load_tests(&a.tests)?;
     if a.cross {
-        return run_cross(a, &p, &tests, u);
+        return run_cross(a, u);
     }
     let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
-    let o = DropOptions {
-        model: a.opts.model.model()?,
-        ..DropOptions::default()
+    let spec = ValidateSpec {
+        deck: deck_of(&a.deck),
+        tests: tests_of(&a.tests),
+        options: DropOptions {
+            model: a.opts.model.model()?,
+            ..DropOptions::default()
+        },
+        accel_at: a.opts.accel_at.into(),
+        similitude: a.similitude,
     };
-    let rep = validate_at(&p, &tests, &o, a.opts.accel_at.into())?;
-    let t = rep.table(u);
-    let band = rep.band_table();
-    let sim = if a.similitude {
-        Some(similitude_units(&p, &tests, &o, a.opts.accel_at.into(), u)?)
-    } else {
-        None
-    };
+    let out = commands::validate(&spec)?;
+    let (rep, sim) = (&out.report, out.similitude.as_ref());
+    let t = validation_table(rep, u);
+    let band = band_table(rep);
+    let st = sim.map(|s| similitude_table(s, u));
     if let Some(dir) = dir {
-        let meta = crate::metadata(
-            a.deck.as_deref(),
-            &caskdrop::report::model_text(&o.model),
-            u,
-        )?;
+        let meta = crate::metadata(a.deck.as_deref(), &model_text(&spec.options.model), u)?;
         dir.write("validation.csv", t.to_csv_with(Some(&meta)).as_bytes())?;
-        let mut md = t.to_markdown();
-        md.push('\n');
-        md.push_str(&rep.summary_table().to_markdown());
         if let Some(b) = &band {
-            md.push('\n');
-            md.push_str(&b.to_markdown());
             dir.write("band.csv", b.to_csv_with(Some(&meta)).as_bytes())?;
         }
-        let mut json = serde_json::json!({
-            "metadata": meta,
-            "units": "Table 1's: deceleration g (contact force over weight), crush in, duration ms; errors %",
-            "validation": rep,
-            "table": t.to_json_with(None),
-        });
-        if let Some((rows, st)) = &sim {
-            md.push('\n');
-            md.push_str(&st.to_markdown());
+        if let Some(st) = &st {
             dir.write("similitude.csv", st.to_csv_with(Some(&meta)).as_bytes())?;
-            json["similitude"] = serde_json::to_value(rows)?;
         }
-        dir.write("validation.md", md.as_bytes())?;
+        dir.write("validation.md", validation_markdown(rep, sim, u).as_bytes())?;
         dir.write(
             "validation.json",
-            serde_json::to_string_pretty(&json)?.as_bytes(),
+            serde_json::to_string_pretty(&validation_json(rep, sim, u, &meta))?.as_bytes(),
         )?;
         dir.commit()?;
     }
-    writeln!(Printer::Stdout, "{}", t.to_text())?;
-    if let Some(b) = &band {
-        writeln!(Printer::Stdout, "{}", b.to_text())?;
-    }
-    if let Some((_, st)) = &sim {
-        writeln!(Printer::Stdout, "{}", st.to_text())?;
+    for t in std::iter::once(&t).chain(&band).chain(&st) {
+        writeln!(Printer::Stdout, "{}", t.to_text())?;
     }
     if let Some(d) = &a.out {
         status(&format!(
             "wrote {}: validation.csv, validation.json, validation.md{}{}",
             d.display(),
             if band.is_some() { ", band.csv" } else { "" },
-            if sim.is_some() {
-                ", similitude.csv"
-            } else {
-                ""
-            }
+            if st.is_some() { ", similitude.csv" } else { "" }
         ));
     }
     Ok(Outcome::Done)
 }
 
 /// Run `caskdrop validate --cross`.
-fn run_cross(a: &ValidateArgs, p: &Package, tests: &TestsFile, u: UnitSystem) -> Result<Outcome> {
+fn run_cross(a: &ValidateArgs, u: UnitSystem) -> Result<Outcome> {
     if a.similitude {
         bail!("--similitude and --cross are separate runs; give one of them");
     }
-    let folds = match &a.folds {
-        Some(f) => parse_folds(f).context("--folds")?,
-        None => default_folds(),
-    };
-    let fit = if a.fit.is_empty() {
-        default_fit(p)
-    } else {
-        a.fit.clone()
-    };
-    let spec = CalibrationSpec {
-        fit,
-        weights: a.weights,
-        model: a.opts.model.model()?,
-        accel_at: a.opts.accel_at.into(),
-        scatter: a.scatter,
-        starts: a.starts.clone(),
-        ..CalibrationSpec::default()
+    let spec = CrossSpec {
+        deck: deck_of(&a.deck),
+        tests: tests_of(&a.tests),
+        folds: a.folds.clone().map(|f| f.0),
+        calibration: CalibrationSpec {
+            fit: a.fit.clone(),
+            weights: a.weights,
+            model: a.opts.model.model()?,
+            accel_at: a.opts.accel_at.into(),
+            scatter: a.scatter,
+            starts: a.starts.clone(),
+            ..CalibrationSpec::default()
+        },
     };
     let dir = a.out.as_deref().map(OutDir::prepare).transpose()?;
+    let n = spec.folds.as_ref().map_or(6, Vec::len);
     status(&format!(
-        "cross-validation: {} fold{}, each a calibration of {}",
-        folds.len(),
-        if folds.len() == 1 { "" } else { "s" },
-        spec.fit
-            .iter()
-            .map(|n| n.to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
+        "cross-validation: {n} fold{}, each a calibration of {}",
+        if n == 1 { "" } else { "s" },
+        if a.fit.is_empty() {
+            "every zone's crush strength and dynamic.b".to_string()
+        } else {
+            a.fit
+                .iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
     ));
-    let rep = cross_validate(p, tests, &spec, &folds)?;
-    let tables = rep.tables();
+    let out = commands::cross_validate(&spec)?;
+    let tables = cross_tables(&out.report);
     if let Some(dir) = dir {
-        let meta = crate::metadata(
-            a.deck.as_deref(),
-            &caskdrop::report::model_text(&spec.model),
-            u,
-        )?;
+        let meta = crate::metadata(a.deck.as_deref(), &model_text(&spec.calibration.model), u)?;
         dir.write(
             "cross_folds.csv",
-            tables[0].to_csv_with(Some(&meta)).as_bytes(),
+            cross_folds_table(&out.report)
+                .to_csv_with(Some(&meta))
+                .as_bytes(),
         )?;
         dir.write(
             "cross_cases.csv",
-            rep.cases_table().to_csv_with(Some(&meta)).as_bytes(),
+            cross_cases_table(&out.report)
+                .to_csv_with(Some(&meta))
+                .as_bytes(),
         )?;
-        if let Some(t) = rep.loo_table() {
+        if let Some(t) = cross_loo_table(&out.report) {
             dir.write("cross_loo.csv", t.to_csv_with(Some(&meta)).as_bytes())?;
         }
         let md: Vec<String> = tables.iter().map(|t| t.to_markdown()).collect();
         dir.write("cross.md", md.join("\n").as_bytes())?;
         dir.write(
             "cross.json",
-            serde_json::to_string_pretty(&serde_json::json!({
-                "metadata": meta,
-                "units": "Table 1's: deceleration g (contact force over weight), crush in, duration ms; errors %",
-                "cross_validation": rep,
-                "tables": tables.iter().map(|t| t.to_json_with(None)).collect::<Vec<_>>(),
-            }))?
-            .as_bytes(),
+            serde_json::to_string_pretty(&cross_json(&out.report, &meta))?.as_bytes(),
         )?;
         dir.commit()?;
     }
@@ -317,52 +274,39 @@ pub fn run_calibrate(a: &CalibrateArgs, u: UnitSystem) -> Result<Outcome> {
         .file("--out", a.out.as_ref())
         .folder("--report", a.report.as_deref())
         .check()?;
-    let (p, src, name) = load_deck_text(&Some(a.deck.clone()))?;
-    let tests = load_tests(&a.tests)?;
     let report_dir = a.report.as_deref().map(OutDir::prepare).transpose()?;
-    let spec = CalibrationSpec {
-        fit: a.fit.clone(),
-        ties: a.tie.clone(),
-        weights: a.weights,
-        cases: a.cases.clone(),
-        model: a.opts.model.model()?,
-        accel_at: a.opts.accel_at.into(),
-        ..CalibrationSpec::default()
+    let model = a.opts.model.model()?;
+    let spec = CalibrateSpec {
+        deck: DeckSource::File(a.deck.clone()),
+        tests: tests_of(&a.tests),
+        calibration: CalibrationSpec {
+            fit: a.fit.clone(),
+            ties: a.tie.clone(),
+            weights: a.weights,
+            cases: a.cases.clone(),
+            model,
+            accel_at: a.opts.accel_at.into(),
+            ..CalibrationSpec::default()
+        },
+        write_deck: a.out.as_ref().map(|out| header(a, out, &model)),
     };
-    let rep = calibrate(&p, &tests, &spec)?;
-    let tables = [
-        rep.params_table(u),
-        rep.residuals_table(u),
-        rep.sensitivity_table(),
-        rep.before.table_titled("Table 1 before calibration", u),
-        rep.after.table_titled("Table 1 after calibration", u),
-    ];
+    let out = commands::calibrate(&spec)?;
+    let tables = calibration_tables(&out.report, u);
     if let Some(dir) = report_dir {
+        let meta = crate::metadata(Some(&a.deck), &model_text(&model), u)?;
         let md: Vec<String> = tables.iter().map(|t| t.to_markdown()).collect();
         dir.write("calibration.md", md.join("\n").as_bytes())?;
         dir.write(
             "calibration.json",
-            serde_json::to_string_pretty(&serde_json::json!({
-                "metadata": crate::metadata(
-                    Some(&a.deck),
-                    &caskdrop::report::model_text(&a.opts.model.model()?),
-                    u,
-                )?,
-                "units": "fitted values in each parameter's own unit (psi for crush strengths, s/m for dynamic.b); Table 1's: deceleration g (contact force over weight), crush in, duration ms",
-                "calibration": rep,
-                "tables": tables.iter().map(|t| t.to_json_with(None)).collect::<Vec<_>>(),
-            }))?
-            .as_bytes(),
+            serde_json::to_string_pretty(&calibration_json(&out.report, u, &meta))?.as_bytes(),
         )?;
         dir.commit()?;
     }
-    for w in &rep.warnings {
+    for w in &out.report.warnings {
         status(&format!("warning: {w}"));
     }
-    let rejected = rep.check().err();
-    if let (Some(out), None) = (&a.out, &rejected) {
-        let text = deck_text(a, &rep, &src, &name, out)?;
-        out.write(text.as_bytes())?;
+    if let (Some(o), Some(text)) = (&a.out, &out.deck_text) {
+        o.write(text.as_bytes())?;
     }
     for t in &tables {
         writeln!(text_out, "{}", t.to_text())?;
@@ -373,7 +317,7 @@ pub fn run_calibrate(a: &CalibrateArgs, u: UnitSystem) -> Result<Outcome> {
             d.display()
         ));
     }
-    if let Some(e) = rejected {
+    if let Some(e) = &out.rejected {
         status(&format!(
             "FAIL: calibration rejected: {e}{}",
             if a.out.is_some() {
@@ -390,19 +334,10 @@ pub fn run_calibrate(a: &CalibrateArgs, u: UnitSystem) -> Result<Outcome> {
     Ok(Outcome::Done)
 }
 
-/// The calibrated deck: the input's text with the fitted values and a header saying how it was
-/// made; checked to parse back to the fitted values.
-fn deck_text(
-    a: &CalibrateArgs,
-    rep: &caskdrop::validation::calibrate::CalibrationReport,
-    src: &str,
-    name: &str,
-    out: &FileOut,
-) -> Result<String> {
-    let cmd: Vec<String> = std::env::args()
-        .enumerate()
-        .map(|(i, s)| if i == 0 { "caskdrop".to_string() } else { s })
-        .collect();
+/// The calibrated deck's provenance: the command that made it and how to check it; the library
+/// adds the fitted values and checks that the deck parses back to them (relative paths in it
+/// are read from the folder it is written to, or the input deck's for stdout).
+fn header(a: &CalibrateArgs, out: &FileOut, model: &Model) -> DeckHeader {
     let extra = format!(
         "{}{}",
         a.opts.model.text(),
@@ -415,36 +350,19 @@ fn deck_text(
         FileOut::File(p) => p.display().to_string(),
         FileOut::Stdout => "CALIBRATED.toml".to_string(),
     };
-    let mut header = vec![
-        format!("Calibrated from {name} by: {}", cmd.join(" ")),
-        format!(
-            "Fitted with the {}; compare with: caskdrop validate {shown} {extra}",
-            caskdrop::report::model_text(&a.opts.model.model()?),
-        ),
-        "Fitted values (the rest of the deck is unchanged):".to_string(),
-    ];
-    for q in &rep.params {
-        header.push(format!(
-            "  {} = {:.6} {} (start {:.6})",
-            q.name, q.value, q.unit, q.initial
-        ));
-    }
-    for (fo, le, r) in &rep.ties {
-        header.push(format!("  {fo} tied to {le} (ratio {r:.6})"));
-    }
-    let text = calibrated_deck(src, &rep.values, &header)?;
-    // the written deck must parse and carry the fitted values (relative paths in it are read
-    // from the folder it is written to, or the input deck's for stdout)
     let base = out.path().unwrap_or(&a.deck);
-    let back = parse_deck(&text, &shown, base.parent())?;
-    for (q, v) in &rep.values {
-        let got = q.get(&back);
-        if (got - v).abs() > 1e-5 * v.abs() {
-            bail!(
-                "internal: the written deck has {} = {got}, the fit {v}",
-                q.name
-            );
-        }
+    DeckHeader {
+        lines: vec![
+            format!(
+                "Calibrated from {} by: {}",
+                a.deck.display(),
+                crate::command_line()
+            ),
+            format!(
+                "Fitted with the {}; compare with: caskdrop validate {shown} {extra}",
+                model_text(model),
+            ),
+        ],
+        dir: base.parent().map(std::path::Path::to_path_buf),
     }
-    Ok(text)
 }

@@ -10,26 +10,34 @@
 
 use crate::accelerogram::{
     analyze, compare_with_prediction, read_csv, AccelReport, Accelerogram, AccelerogramError,
-    AnalysisOptions, CompareError, ImportOptions, TestComparison,
+    CompareError, TestComparison,
 };
+pub use crate::accelerogram::{AnalysisOptions, FilterSpec, ImportOptions};
 use crate::crush::{drop_angle, CrushCurve, CrushError, CrushSettings};
 use crate::deck::{
     builtin_example, load_deck, parse_deck, parse_design, read_deck_text, DeckError,
     HISTAR100_NAME, HISTAR100_TOML,
 };
-use crate::design::DesignSpec;
+pub use crate::design::{check_step, DesignSpec, DesignVerdict};
 use crate::dynamics::{Model, Response};
 use crate::package::{End, Package};
 use crate::pipeline::{run_drop, DropError, DropOptions};
-use crate::sizing::{SizingError, SizingResult, SizingSpec, StrengthWindow};
-use crate::validation::calibrate::{CalibrationReport, CalibrationSpec};
-use crate::validation::cross::{default_fit, default_folds, CrossReport};
+pub use crate::sizing::{
+    BoundList, Margins, Objective, SizingError, SizingResult, SizingSpec, SpecItem, StrengthWindow,
+    TieList, VaryList,
+};
+use crate::validation::cross::{default_fit, default_folds};
 use crate::validation::deck_edit::{calibrated_deck, strengths_deck};
-use crate::validation::params::ParamName;
-use crate::validation::report::{similitude_at, validate_at, SimilitudeReport, ValidationReport};
-use crate::validation::runner::AccelAt;
+use crate::validation::report::{similitude_at, validate_at};
 use crate::validation::tests_file::TestsFile;
-use crate::validation::ValidationError;
+
+// the types the specs and outputs of the validation commands are made of
+pub use crate::validation::calibrate::{CalibrationReport, CalibrationSpec, Weights};
+pub use crate::validation::cross::{CrossReport, Folds};
+pub use crate::validation::params::{ParamName, TieSpec};
+pub use crate::validation::report::{SimilitudeReport, ValidationReport};
+pub use crate::validation::runner::AccelAt;
+pub use crate::validation::{Setting, ValidationError};
 use std::path::PathBuf;
 
 /// Replica scales a command accepts (model / full size): lengths s, masses s^3, inertia s^5.
@@ -113,6 +121,15 @@ impl DeckSource {
             design: parse_design(&text, &name)?,
             text,
             name,
+        })
+    }
+
+    /// The deck's text, as read, and the name it is reported under.
+    pub fn text(&self) -> Result<(String, String), DeckError> {
+        Ok(match self {
+            DeckSource::Builtin => (HISTAR100_TOML.to_string(), HISTAR100_NAME.to_string()),
+            DeckSource::File(p) => (read_deck_text(p)?, p.display().to_string()),
+            DeckSource::Text { text, name } => (text.clone(), name.clone()),
         })
     }
 
@@ -732,17 +749,19 @@ pub struct SizeOutput {
 }
 
 /// Size a deck's crush strengths ([`SizeSpec`]); `progress` hears each round's news.
-pub fn size(
-    spec: &SizeSpec,
-    progress: &(dyn Fn(&str) + Sync),
-) -> Result<SizeOutput, CommandError> {
+pub fn size(spec: &SizeSpec, progress: &(dyn Fn(&str) + Sync)) -> Result<SizeOutput, CommandError> {
     use crate::design::{check_step, study::check_study, Study};
     use crate::sizing::{zone_strengths, SizingError, SpecItem};
     let deck = spec.deck.read()?;
     let start = std::time::Instant::now();
     check_step(spec.theta_step_deg)?;
     check_study(&deck.package, &deck.design, spec.theta_step_deg)?;
-    let mut study = Study::new(&deck.package, &deck.design, spec.theta_step_deg, spec.options)?;
+    let mut study = Study::new(
+        &deck.package,
+        &deck.design,
+        spec.theta_step_deg,
+        spec.options,
+    )?;
     if let Some(degs) = &spec.angles {
         study = study.only_angles(degs).map_err(|e| SizingError::Spec {
             item: SpecItem::Angles,
@@ -794,7 +813,11 @@ fn sized_text(
         })
     };
     let mut header = h.lines.clone();
-    header.push(format!("Sized from {}: {}", deck.name, r.objective.describe()));
+    header.push(format!(
+        "Sized from {}: {}",
+        deck.name,
+        r.objective.describe()
+    ));
     header.push(format!(
         "Full study at the sized strengths: peak g {:.2} g at {} (limit {:.1} g), deepest crush {:.1} % of the available at {}; design verdict {}",
         a.peak_g,

@@ -3,8 +3,9 @@
 //! AL-STAR limiters).
 //!
 //! The front door is [`commands`]: one function per subcommand of the CLI (`check`, `fd`,
-//! `drop`, `accel`, `compare`), from a typed spec to a typed output that carries what a renderer
-//! needs; [`report`] renders outputs (text tables, CSV/JSON, SVG, HTML) and never simulates. The
+//! `drop`, `accel`, `compare`, `validate` and `cross_validate`, `calibrate`, `design`, `size`,
+//! `report`), from a typed spec to a typed output that carries what a renderer needs, computed
+//! once; [`report`] renders outputs (text tables, CSV/JSON, SVG, HTML) and never simulates. The
 //! core types, outputs and errors are re-exported here.
 //!
 //! Stages, each a module, data flowing one way (no import cycle: `tests/architecture.rs`):
@@ -53,8 +54,10 @@ pub mod validation;
 
 // the commands, their specs and outputs
 pub use commands::{
-    AccelOutput, AccelSpec, CheckOutput, CheckSpec, CommandError, CompareOutput, CompareSpec,
-    DeckSource, DropOutput, DropSpec, FdOutput, FdSpec,
+    AccelOutput, AccelSpec, CalibrateOutput, CalibrateSpec, CheckOutput, CheckSpec, CommandError,
+    CompareOutput, CompareSpec, CrossOutput, CrossSpec, DeckHeader, DeckSource, DesignOutput,
+    DesignRun, DropOutput, DropSpec, FdOutput, FdSpec, ReportOutput, ReportRun, SizeOutput,
+    SizeSpec, TestsSource, ValidateOutput, ValidateSpec,
 };
 pub use report::html::{Report, ReportError};
 // the core types
@@ -66,6 +69,6 @@ pub use dynamics::{Friction, Model, Response};
 pub use package::{End, Package};
 pub use pipeline::{DropError, DropOptions, FrictionSpec};
 pub use table::Table;
-pub use units::UnitSystem;
+pub use units::{parse_quantity, Quantity, UnitSystem, G0};
 pub use validation::report::ValidationReport;
 pub use validation::ValidationError;

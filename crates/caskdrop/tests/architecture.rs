@@ -291,8 +291,8 @@ fn report_renders_and_never_simulates() {
     }
     assert!(found.is_empty(), "report/ simulates:\n{}", found.join("\n"));
     // report/ names dynamics and crush only for the types of the results it renders (the F-d
-    // curve and a drop's response, with its warning text and history column names), listed
-    // here; any other use of those modules is an error
+    // curve and a drop's response, with its warning text and history column names, and the
+    // model setting they were run with), listed here; any other use of those modules is an error
     let allowed: &[(&str, &[&str])] = &[
         ("crush", &["CrushCurve", "CrushSite"]),
         (
@@ -305,6 +305,8 @@ fn report_renders_and_never_simulates() {
                 "Warning",
                 "RESTITUTION_WARNING",
                 "HISTORY_COLUMNS",
+                "Model",
+                "Friction",
             ],
         ),
     ];
@@ -375,6 +377,116 @@ fn the_library_names_no_command_line_flag() {
     assert!(
         found.is_empty(),
         "the library names command-line flags (name the quantity; the CLI adds its flag):\n{}",
+        found.join("\n")
+    );
+}
+
+/// The names a piece of code reaches through `PREFIX` (`caskdrop::commands::x` gives
+/// `commands`; `caskdrop::{A, b::C}` gives `A` and `b`), not after an identifier character.
+fn names_after(code: &str, prefix: &str) -> BTreeSet<String> {
+    let ident = |s: &str| -> String {
+        s.chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect()
+    };
+    let mut out = BTreeSet::new();
+    for (i, _) in code.match_indices(prefix) {
+        if code[..i]
+            .chars()
+            .next_back()
+            .is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':')
+        {
+            continue;
+        }
+        let rest = code[i + prefix.len()..].trim_start();
+        match rest.strip_prefix('{') {
+            Some(group) => {
+                let mut depth = 0usize;
+                let mut start = true;
+                for (k, c) in group.char_indices() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' if depth == 0 => break,
+                        '}' => depth -= 1,
+                        ',' if depth == 0 => start = true,
+                        c if start && !c.is_whitespace() => {
+                            out.insert(ident(&group[k..]));
+                            start = false;
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            None => {
+                out.insert(ident(rest));
+            }
+        }
+    }
+    out.retain(|m| !m.is_empty());
+    out
+}
+
+/// The facade: the names `lib.rs` re-exports (`pub use` items, the last segment of each path or
+/// its group's names) and the two modules of the front door, `commands` and `report`.
+fn facade() -> BTreeSet<String> {
+    let lib = code(&std::fs::read_to_string(src_dir().join("lib.rs")).expect("lib.rs"));
+    let mut out: BTreeSet<String> = ["commands", "report"].map(String::from).into();
+    for stmt in lib.split(';') {
+        let Some(body) = stmt.trim().strip_prefix("pub use ") else {
+            continue;
+        };
+        let names = match (body.find('{'), body.rfind('}')) {
+            (Some(a), Some(b)) => body[a + 1..b].split(',').map(str::trim).collect(),
+            _ => vec![body.rsplit("::").next().unwrap_or("").trim()],
+        };
+        for n in names {
+            // `x as y` re-exports y
+            let n = n.rsplit(" as ").next().unwrap_or(n).trim();
+            if !n.is_empty() {
+                out.insert(n.to_string());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_cli_imports_only_the_facade() {
+    let g = names_after(
+        "use caskdrop::{a::B, C};\nlet x = caskdrop::d::e(); my_caskdrop::f;",
+        "caskdrop::",
+    );
+    assert_eq!(g.into_iter().collect::<Vec<_>>(), ["C", "a", "d"]);
+    let facade = facade();
+    for must in [
+        "commands",
+        "report",
+        "Package",
+        "UnitSystem",
+        "DropOptions",
+        "SizeSpec",
+    ] {
+        assert!(
+            facade.contains(must),
+            "lib.rs does not re-export {must}: {facade:?}"
+        );
+    }
+    let cli = Path::new(env!("CARGO_MANIFEST_DIR")).join("../caskdrop-cli/src");
+    let mut found = Vec::new();
+    let mut seen = 0;
+    for f in rust_files(&cli) {
+        let text = std::fs::read_to_string(&f).expect("read CLI source");
+        for n in names_after(&code(&text), "caskdrop::") {
+            seen += 1;
+            if !facade.contains(&n) {
+                found.push(format!("{}: caskdrop::{n}", f.display()));
+            }
+        }
+    }
+    assert!(seen > 10, "the CLI's imports were not read ({seen})");
+    assert!(
+        found.is_empty(),
+        "the CLI reaches past the facade (lib.rs's re-exports, commands, report):\n{}",
         found.join("\n")
     );
 }

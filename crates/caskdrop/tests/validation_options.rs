@@ -59,7 +59,11 @@ fn impact_end_reading_moves_only_the_rotating_impacts_decelerations() {
             _ => {}
         }
     }
-    assert!(end.table(UnitSystem::Us).title.contains("impact end"));
+    assert!(
+        caskdrop::report::validation::validation_table(&end, UnitSystem::Us)
+            .title
+            .contains("impact end")
+    );
 }
 
 #[test]
@@ -92,7 +96,11 @@ fn paper_spin_strengthens_the_paper_models_secondary_impact() {
         d(&spin, "D2"),
         d(&lit, "D2")
     );
-    assert!(spin.table(UnitSystem::Us).title.contains("spin carried"));
+    assert!(
+        caskdrop::report::validation::validation_table(&spin, UnitSystem::Us)
+            .title
+            .contains("spin carried")
+    );
 }
 
 #[test]

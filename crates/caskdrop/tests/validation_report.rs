@@ -17,7 +17,7 @@ fn table_structure_and_every_number_is_computed() {
     let p = caskdrop::deck::builtin_start_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
     let rep = validate(&p, &tests, Model::Paper { carry_spin: false }).unwrap();
-    let t = rep.table(UnitSystem::Us);
+    let t = caskdrop::report::validation::validation_table(&rep, UnitSystem::Us);
     assert_eq!(t.headers.len(), 12);
     assert_eq!(
         t.rows.len(),
@@ -79,7 +79,10 @@ fn changing_a_crush_strength_changes_the_predictions_only() {
     let stronger = parse_deck(&text, "modified", None).unwrap();
     let r0 = validate(&base, &tests, Model::Paper { carry_spin: false }).unwrap();
     let r1 = validate(&stronger, &tests, Model::Paper { carry_spin: false }).unwrap();
-    let (t0, t1) = (r0.table(UnitSystem::Us), r1.table(UnitSystem::Us));
+    let (t0, t1) = (
+        caskdrop::report::validation::validation_table(&r0, UnitSystem::Us),
+        caskdrop::report::validation::validation_table(&r1, UnitSystem::Us),
+    );
     // zone E (end core) carries the end drop: its deceleration rises, its crush falls
     let a0 = r0.cases[0].caskdrop.as_ref().unwrap();
     let a1 = r1.cases[0].caskdrop.as_ref().unwrap();
@@ -111,7 +114,9 @@ fn similitude_differences_are_gravity_sized() {
     // of 1 g / (peak g) in deceleration (a few %), and much less in crush and duration.
     let p = caskdrop::deck::builtin_start_example().unwrap();
     let tests = TestsFile::builtin().unwrap();
-    let (rows, t) = similitude(&p, &tests, Model::Paper { carry_spin: false }).unwrap();
+    let sim = similitude(&p, &tests, Model::Paper { carry_spin: false }).unwrap();
+    let t = caskdrop::report::validation::similitude_table(&sim, UnitSystem::Us);
+    let rows = &sim.rows;
     assert_eq!(rows.len(), 15);
     assert_eq!(t.rows.len(), 15);
     for r in rows
@@ -148,7 +153,7 @@ fn bottoming_is_shown_not_hidden() {
     let a = rep.cases[0].caskdrop.as_ref().unwrap();
     let b = a.bottoming_in.expect("the end drop bottoms out");
     assert!((b - 17.659).abs() < 0.01, "bottoming at {b} in");
-    let t = rep.table(UnitSystem::Us);
+    let t = caskdrop::report::validation::validation_table(&rep, UnitSystem::Us);
     for r in &t.rows[0..3] {
         assert!(r[11].shown().starts_with("BOTTOMS OUT"), "{r:?}");
     }

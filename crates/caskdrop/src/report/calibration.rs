@@ -167,7 +167,6 @@ pub fn calibration_sensitivity_table(r: &CalibrationReport) -> Table {
     t
 }
 
-
 /// Every table of a calibration, in the order printed: the fitted values, the residuals, the
 /// sensitivities, Table 1 before and after.
 pub fn calibration_tables(r: &CalibrationReport, u: UnitSystem) -> Vec<Table> {
@@ -178,4 +177,18 @@ pub fn calibration_tables(r: &CalibrationReport, u: UnitSystem) -> Vec<Table> {
         super::validation::validation_table_titled(&r.before, "Table 1 before calibration", u),
         super::validation::validation_table_titled(&r.after, "Table 1 after calibration", u),
     ]
+}
+
+/// `calibration.json`: the run's metadata, the units, the fit and its tables.
+pub fn calibration_json(
+    r: &CalibrationReport,
+    u: UnitSystem,
+    meta: &crate::table::Metadata,
+) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "fitted values in each parameter's own unit (psi for crush strengths, s/m for dynamic.b); Table 1's: deceleration g (contact force over weight), crush in, duration ms",
+        "calibration": r,
+        "tables": calibration_tables(r, u).iter().map(|t| t.to_json_with(None)).collect::<Vec<_>>(),
+    })
 }

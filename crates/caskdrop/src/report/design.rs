@@ -587,3 +587,72 @@ pub fn monte_carlo_tables(s: &Study, r: &McResult, u: UnitSystem) -> Vec<Table> 
     x.note(DECEL_NOTE);
     vec![d, x]
 }
+
+/// Every table of a design study, named as its files are (`verdict`, `cases`, `points`,
+/// `problems`, `governing`, `tolerance`, `attachment`, and `monte_carlo`, `exceedance` when a
+/// Monte Carlo study ran), in the order they are printed.
+pub fn design_tables(
+    s: &Study,
+    e: &Envelope,
+    attachment: &[(usize, Vec<AttachmentDemand>)],
+    v: &DesignVerdict,
+    mc: Option<&McResult>,
+    u: UnitSystem,
+) -> Vec<(String, Table)> {
+    let mut out = vec![
+        ("verdict".to_string(), verdict_table(s, v)),
+        ("cases".into(), cases_table(s, u)),
+        ("points".into(), points_table(s, e, u)),
+        ("problems".into(), problems_table(s, e, u)),
+        ("governing".into(), governing_table(s, e, u)),
+        ("tolerance".into(), tolerance_table(s, e, u)),
+        ("attachment".into(), attachment_table(s, e, attachment, u)),
+    ];
+    if let Some(r) = mc {
+        let mut ts = monte_carlo_tables(s, r, u).into_iter();
+        for name in ["monte_carlo", "exceedance"] {
+            if let Some(t) = ts.next() {
+                out.push((name.into(), t));
+            }
+        }
+    }
+    out
+}
+
+/// `envelope.json`: the metadata, the units (SI), the case list the points refer to by index,
+/// the sweep angles, the envelope and the verdict by criterion.
+pub fn envelope_json(
+    s: &Study,
+    e: &Envelope,
+    v: &DesignVerdict,
+    attachment: &[(usize, Vec<AttachmentDemand>)],
+    meta: &crate::table::Metadata,
+) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "SI: lengths m, times s, masses kg, forces N, temperatures K, angles deg (theta_deg); decelerations g (contact force over weight at the CG)",
+        "cases": s.cases,
+        "angles": s.angles,
+        "theta_step_deg": s.theta_step_deg,
+        "verdict": v,
+        "attachment": attachment,
+        "envelope": e,
+    })
+}
+
+/// `monte_carlo_samples.json`: the metadata, the units and every sample.
+pub fn monte_carlo_samples_json(r: &McResult, meta: &crate::table::Metadata) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "SI: crush m, theta deg; peak g (contact force over weight at the CG)",
+        "samples": r.samples,
+    })
+}
+
+/// The verdict line of a study: PASS or FAIL, with the number of design points and of drops run.
+pub fn verdict_line(v: &DesignVerdict, points: usize, drops_run: usize) -> String {
+    format!(
+        "VERDICT: {} ({points} design points; {drops_run} drops run with the slapdown-critical search)",
+        if v.pass { "PASS" } else { "FAIL" },
+    )
+}

@@ -11,13 +11,13 @@ use crate::design::attachment::AttachmentDemand;
 use crate::design::cases::celsius;
 use crate::design::monte_carlo::McResult;
 use crate::design::study::{Envelope, Study};
-use crate::report::design::{
-    attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
-};
 use crate::design::{GoverningRun, KeyCurves};
 use crate::material::{DynamicLaw, PressureLaw};
 use crate::package::End;
 use crate::plot::PlotError;
+use crate::report::design::{
+    attachment_table, governing_table, monte_carlo_tables, points_table, tolerance_table,
+};
 use crate::table::{num, q, trim, Cell, Table};
 use crate::units::{Shown, UnitSystem};
 

@@ -30,7 +30,9 @@ pub fn model_text(m: &crate::dynamics::Model) -> String {
         crate::dynamics::Model::Planar { friction } => {
             format!("planar model, friction {}", friction_text(*friction))
         }
-        crate::dynamics::Model::Paper { carry_spin: true } => "paper model (spin carried into step 2)".into(),
+        crate::dynamics::Model::Paper { carry_spin: true } => {
+            "paper model (spin carried into step 2)".into()
+        }
         crate::dynamics::Model::Paper { carry_spin: false } => "paper model".into(),
     }
 }

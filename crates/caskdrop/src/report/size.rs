@@ -130,7 +130,6 @@ pub fn size_sensitivity_table(r: &SizingResult) -> Table {
     t
 }
 
-
 /// The window as a table (the CSV/JSON and the report's table), in unit system `u`.
 pub fn window_table(w: &StrengthWindow, study: &Study, u: UnitSystem) -> Table {
     let zones = zone_strengths(&study.package);
@@ -189,7 +188,6 @@ pub fn window_table(w: &StrengthWindow, study: &Study, u: UnitSystem) -> Table {
     t.note("deceleration: the contact force over the weight, z F / (M g), at the CG (what an accelerometer there reads, in g)");
     t
 }
-
 
 /// Every table of a sizing, in the order printed: the strengths, the envelope before and after,
 /// the sensitivities; `limit_g` is the acceptance's peak deceleration.

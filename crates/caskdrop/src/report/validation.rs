@@ -2,6 +2,7 @@
 //! check and of the cross-validation, in the chosen unit system. Decelerations are accelerometer
 //! readings: the contact force over the weight, z F / (M g).
 
+use super::model_text;
 use crate::table::{f, num, q, Cell, Fmt, Table};
 use crate::units::{Shown, UnitSystem, INCH};
 use crate::validation::cross::CrossReport;
@@ -10,7 +11,6 @@ use crate::validation::report::{
     CaseResult, DecelBand, Quantity, SimilitudeReport, ValidationReport,
 };
 use crate::validation::runner::AccelAt;
-use super::model_text;
 
 /// The note every table with decelerations carries.
 const DECEL_NOTE: &str =
@@ -138,7 +138,9 @@ pub fn validation_table_titled(r: &ValidationReport, title: &str, u: UnitSystem)
         ));
     }
     t.note("a quantity measured twice (B's duration, 61 and 45.2 ms) has a row per reading with the error against each; each weighs half in the mean");
-    t.note("deceleration: the contact force over the weight, z F / (M g) (an accelerometer reading)");
+    t.note(
+        "deceleration: the contact force over the weight, z F / (M g) (an accelerometer reading)",
+    );
     t.note(format!("measured and paper columns: {}", r.source));
     if let Some(n) = &r.inferred {
         t.note(n.clone());
@@ -203,7 +205,6 @@ pub fn summary_table(r: &ValidationReport) -> Table {
     t
 }
 
-
 /// One row per fold: fitted and held-out cases, mean |error| of each quantity over the
 /// fitted cases and over the held-out ones, the fitted values, and the fit's problem.
 pub fn cross_folds_table(r: &CrossReport) -> Table {
@@ -237,14 +238,7 @@ pub fn cross_folds_table(r: &CrossReport) -> Table {
         row.push(
             f.params
                 .iter()
-                .map(|p| {
-                    format!(
-                        "{} = {} {}",
-                        p.name,
-                        significant(p.value, 4),
-                        p.unit
-                    )
-                })
+                .map(|p| format!("{} = {} {}", p.name, significant(p.value, 4), p.unit))
                 .collect::<Vec<_>>()
                 .join("; ")
                 .into(),
@@ -305,28 +299,22 @@ pub fn cross_cases_table(r: &CrossReport) -> Table {
                         c.caskdrop.as_ref().map_or(Cell::Empty, |p| num(q.of(p), 2)),
                         num(*m, 2),
                         errs.get(k).map_or(Cell::Empty, |e| num(*e, 1)),
-                        band.as_ref().filter(|_| q == Quantity::Decel).map_or(
-                            Cell::Empty,
-                            |b| {
-                                format!(
-                                    "{:.1} .. {:.1}",
-                                    b.cg_g.min(b.end_g),
-                                    b.cg_g.max(b.end_g)
-                                )
-                                .into()
-                            },
-                        ),
-                        band.as_ref().filter(|_| q == Quantity::Decel).map_or(
-                            Cell::Empty,
-                            |b| {
+                        band.as_ref()
+                            .filter(|_| q == Quantity::Decel)
+                            .map_or(Cell::Empty, |b| {
+                                format!("{:.1} .. {:.1}", b.cg_g.min(b.end_g), b.cg_g.max(b.end_g))
+                                    .into()
+                            }),
+                        band.as_ref()
+                            .filter(|_| q == Quantity::Decel)
+                            .map_or(Cell::Empty, |b| {
                                 if b.verdict == "inside" {
                                     "inside".into()
                                 } else {
                                     format!("{} by {:.1} %", b.verdict, b.outside_percent.abs())
                                         .into()
                                 }
-                            },
-                        ),
+                            }),
                         if flag.is_empty() {
                             Cell::Empty
                         } else {
@@ -382,7 +370,6 @@ pub fn cross_tables(r: &CrossReport) -> Vec<Table> {
     v
 }
 
-
 /// The similitude check as a table, in unit system `u`: per case and quantity, full size, the
 /// replica scaled up and their difference (the effect of gravity, which does not scale).
 pub fn similitude_table(r: &SimilitudeReport, u: UnitSystem) -> Table {
@@ -426,7 +413,11 @@ pub fn similitude_table(r: &SimilitudeReport, u: UnitSystem) -> Table {
             cell(row.full_scale),
             cell(row.replica_scaled_up),
             row.difference_percent.map_or(Cell::Empty, |x| num(x, 2)),
-            if failed { "RUN FAILED".into() } else { Cell::Empty },
+            if failed {
+                "RUN FAILED".into()
+            } else {
+                Cell::Empty
+            },
         ]);
     }
     t.note(format!("scale s = {s}"));
@@ -436,4 +427,59 @@ pub fn similitude_table(r: &SimilitudeReport, u: UnitSystem) -> Table {
         t.note(n.clone());
     }
     t
+}
+
+/// The units note of the validation's JSON files.
+const TABLE1_UNITS: &str =
+    "Table 1's: deceleration g (contact force over weight), crush in, duration ms; errors %";
+
+/// `validation.json`: the run's metadata, the units, the validation with every case, its table
+/// and the similitude rows when run.
+pub fn validation_json(
+    r: &ValidationReport,
+    similitude: Option<&SimilitudeReport>,
+    u: UnitSystem,
+    meta: &crate::table::Metadata,
+) -> serde_json::Value {
+    let mut json = serde_json::json!({
+        "metadata": meta,
+        "units": TABLE1_UNITS,
+        "validation": r,
+        "table": validation_table(r, u).to_json_with(None),
+    });
+    if let Some(s) = similitude {
+        json["similitude"] = serde_json::to_value(&s.rows).unwrap_or_default();
+    }
+    json
+}
+
+/// `validation.md`: the validation table, the error summary, the slapdown band and the
+/// similitude table when run, as Markdown.
+pub fn validation_markdown(
+    r: &ValidationReport,
+    similitude: Option<&SimilitudeReport>,
+    u: UnitSystem,
+) -> String {
+    let mut md = validation_table(r, u).to_markdown();
+    md.push('\n');
+    md.push_str(&summary_table(r).to_markdown());
+    if let Some(b) = band_table(r) {
+        md.push('\n');
+        md.push_str(&b.to_markdown());
+    }
+    if let Some(s) = similitude {
+        md.push('\n');
+        md.push_str(&similitude_table(s, u).to_markdown());
+    }
+    md
+}
+
+/// `cross.json`: the run's metadata, the units, every fold and the tables.
+pub fn cross_json(r: &CrossReport, meta: &crate::table::Metadata) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": TABLE1_UNITS,
+        "cross_validation": r,
+        "tables": cross_tables(r).iter().map(|t| t.to_json_with(None)).collect::<Vec<_>>(),
+    })
 }

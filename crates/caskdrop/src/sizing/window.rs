@@ -174,7 +174,6 @@ pub fn strength_window(
     })
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

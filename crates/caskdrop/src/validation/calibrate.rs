@@ -868,7 +868,6 @@ impl CalibrationReport {
         }
         Ok(())
     }
-
 }
 
 #[cfg(test)]

@@ -55,6 +55,18 @@ pub fn default_folds() -> Vec<Vec<String>> {
     folds
 }
 
+/// The folds of a cross-validation: the fitted cases of each fold (`A+C,A+B+C`), read by
+/// [`parse_folds`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Folds(pub Vec<Vec<String>>);
+
+impl std::str::FromStr for Folds {
+    type Err = ValidationError;
+    fn from_str(s: &str) -> Result<Folds, ValidationError> {
+        parse_folds(s).map(Folds)
+    }
+}
+
 /// Parse folds written `A+C,A+B+C` (the fitted cases of each fold joined by `+`, folds by `,`):
 /// each a non-empty subset of Table 1's ids, named once, not all of them (a fold must hold a
 /// case out).
@@ -272,9 +284,7 @@ pub fn loo_summary(folds: &[FoldResult]) -> Vec<LooSummary> {
         .collect()
 }
 
-impl CrossReport {
-
-}
+impl CrossReport {}
 
 #[cfg(test)]
 mod tests {

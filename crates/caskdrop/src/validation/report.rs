@@ -313,7 +313,6 @@ impl ValidationReport {
             cases,
         }
     }
-
 }
 
 /// Run Table 1 (cases A, B, C, D1, D2 of `tests`) on the replica of `full` at the file's test
