@@ -6,9 +6,9 @@ use crate::cols::{Col, Cols};
 use crate::deck::{to_py, PyDeck};
 use crate::errors;
 use crate::options::drop_options;
-use caskdrop::design::cases::zone_names;
-use caskdrop::design::monte_carlo::Stats;
-use caskdrop::design::study::ImpactResult;
+use caskdrop::design::zone_names;
+use caskdrop::design::ImpactResult;
+use caskdrop::design::Stats;
 use caskdrop::design::{check_step, Envelope, McResult, McSample, Study};
 use caskdrop::report::design::{
     governing_table, monte_carlo_tables, point_verdict, tolerance_table,

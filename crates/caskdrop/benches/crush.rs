@@ -4,7 +4,7 @@
 //!
 //! Run: `cargo bench -p caskdrop --bench crush`.
 
-use caskdrop::crush::{table::AreaTable, CrushCurve, CrushSettings, CurveAreas};
+use caskdrop::crush::{AreaTable, CrushCurve, CrushSettings, CurveAreas};
 use caskdrop::deck::builtin_example;
 use caskdrop::geometry::Resolution;
 use caskdrop::package::End;

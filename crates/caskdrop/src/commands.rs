@@ -456,8 +456,7 @@ pub struct DesignOutput {
 /// Run a design study ([`DesignRun`]), reporting progress to `progress`.
 pub fn design(run: &DesignRun, progress: &dyn Progress) -> Result<DesignOutput, CommandError> {
     use crate::design::{
-        attachment_of, check_step, design_verdict, governing_runs, key_curves, study::check_study,
-        Study,
+        attachment_of, check_step, check_study, design_verdict, governing_runs, key_curves, Study,
     };
     use std::sync::atomic::{AtomicUsize, Ordering};
     let deck = run.deck.read()?;
@@ -750,7 +749,7 @@ pub struct SizeOutput {
 
 /// Size a deck's crush strengths ([`SizeSpec`]); `progress` hears each round's news.
 pub fn size(spec: &SizeSpec, progress: &(dyn Fn(&str) + Sync)) -> Result<SizeOutput, CommandError> {
-    use crate::design::{check_step, study::check_study, Study};
+    use crate::design::{check_step, check_study, Study};
     use crate::sizing::{zone_strengths, SizingError, SpecItem};
     let deck = spec.deck.read()?;
     let start = std::time::Instant::now();
@@ -807,7 +806,7 @@ fn sized_text(
         g.as_ref().map_or("-".to_string(), |d| {
             format!(
                 "{} deg, {}",
-                crate::design::problems::short_number(d.theta_deg),
+                crate::design::short_number(d.theta_deg),
                 d.case_label
             )
         })
@@ -884,7 +883,7 @@ pub fn report(run: &ReportRun, progress: &dyn Progress) -> Result<ReportOutput, 
         .map_err(|e| e.to_string());
     let window = crate::sizing::strength_window(
         &design.study,
-        &crate::sizing::window::default_factors(),
+        &crate::sizing::default_factors(),
         crate::sizing::Margins::default(),
         5f64.max(design.study.theta_step_deg),
     )?;

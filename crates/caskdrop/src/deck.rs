@@ -4,7 +4,7 @@
 //! (with a unit). See `docs/deck.md` and `examples/histar100.toml` for the format.
 
 use crate::crush::{LimiterGeometry, StrainMeasure};
-use crate::geometry::solid::ProfileError;
+use crate::geometry::ProfileError;
 use crate::geometry::{HoneycombZone, Region, RigidCore, SolidOfRevolution, ZoneMap};
 use crate::material::{CellDirection, DynamicLaw, Material, PressureLaw};
 use crate::package::{Acceptance, Attachment, End, Limiter, Package, TabulatedCurve};
@@ -517,7 +517,7 @@ pub fn parse_deck(src: &str, file: &str, dir: Option<&Path>) -> Result<Package, 
     // the [design] table is part of the deck: `check` and every command refuse a bad one, and
     // its zone names must be the package's
     let (_, zone_at) = design_spec(&ctx)?;
-    let zones = crate::design::cases::zone_names(&package);
+    let zones = crate::design::zone_names(&package);
     if let Some((name, at)) = zone_at.iter().find(|(n, _)| !zones.contains(n)) {
         return Err(ctx.err(
             *at,

@@ -1,8 +1,8 @@
 //! From a package and a drop angle to a simulated drop: tabulate both limiters' F-d curves over
 //! the angles the drop can visit, build the rigid body and the drop case, and run the dynamics.
 
-use crate::crush::table::{AreaTable, CrushTable};
 use crate::crush::{drop_angle, CrushError, CrushSettings};
+use crate::crush::{AreaTable, CrushTable};
 use crate::dynamics::{simulate, DropCase, DynamicsError, Friction, Model, Response, RigidPackage};
 use crate::package::{End, Package};
 

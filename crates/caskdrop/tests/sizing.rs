@@ -271,7 +271,7 @@ fn the_strength_window_of_a_pad_has_its_edges_where_the_closed_forms_cross() {
     // below the edge, -dd / d_a (the crush lacked, as in the infeasible test) are evaluated at the
     // two factors around the edge and their chord's zero is the expected interpolated edge
     let s = pad_study(&pad_text(0.2, "10 MPa", 100.0));
-    let ks = caskdrop::sizing::window::default_factors();
+    let ks = caskdrop::sizing::default_factors();
     let w = caskdrop::sizing::strength_window(&s, &ks, Default::default(), 90.0).expect("window");
     let (da, delta, mg) = (0.2, 0.2 / 400.0, M * G0);
     let g1 = force(10e6) / mg;

@@ -41,8 +41,9 @@ use crate::geometry::{
 pub use crate::geometry::{LimiterGeometry, StrainMeasure};
 use crate::material::Material;
 
-pub mod table;
+mod table;
 use serde::Serialize;
+pub use table::AreaTable;
 pub use table::CrushTable;
 
 /// The interface that takes a crush increment.

@@ -12,23 +12,28 @@
 //! println!("pass: {}", env.verdict.pass);
 //! ```
 
-pub mod attachment;
-pub mod cases;
-pub mod key_results;
-pub mod monte_carlo;
-pub mod problems;
-pub mod rng;
-pub mod spec;
-pub mod study;
-pub mod verdict;
+mod attachment;
+mod cases;
+mod key_results;
+mod monte_carlo;
+mod problems;
+mod rng;
+mod spec;
+mod study;
+mod verdict;
 
 pub use attachment::{attachment_demand, AttachmentDemand};
-pub use cases::{apply_case, nominal_case, tolerance_cases, ToleranceCase};
+pub use cases::{apply_case, celsius, nominal_case, tolerance_cases, zone_names, ToleranceCase};
 pub use key_results::{attachment_of, governing_runs, key_curves, GoverningRun, KeyCurves};
-pub use monte_carlo::{McResult, McSample};
+pub use monte_carlo::{McResult, McSample, Stats};
+pub use problems::{causes, short_number, Cause};
+pub use rng::CounterRng;
 pub use spec::{DesignSpec, Distribution, MonteCarloSpec, ZoneCoupling, ZoneFactors};
-pub use study::{check_step, Criterion, DesignPoint, Envelope, Governing, Study, SweepAngle};
-pub use verdict::{design_verdict, DesignVerdict};
+pub use study::{
+    check_step, check_study, Criterion, DesignPoint, Envelope, Governing, ImpactResult, Study,
+    SweepAngle,
+};
+pub use verdict::{design_verdict, DesignVerdict, Status};
 
 use crate::crush::CrushError;
 use crate::pipeline::DropError;

@@ -3,11 +3,12 @@
 //! (rate) multiplier z(v) (paper section 6, [`rate`]) and the temperature factor on crush
 //! strength (here).
 
-pub mod off_axis;
-pub mod rate;
+mod off_axis;
+pub(crate) mod rate;
 
 pub use crate::geometry::CellDirection;
 pub use rate::DynamicLaw;
+pub use rate::{DynamicMultiplier, MultiplierError};
 use serde::Serialize;
 
 /// Shape of the pressure-strain curve of a crush material.

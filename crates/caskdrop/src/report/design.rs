@@ -5,12 +5,12 @@
 //! different factors), the weight factor and the temperature. Decelerations are accelerometer
 //! readings: the contact force over the weight, z F / (M g), at the CG.
 
-use crate::design::attachment::AttachmentDemand;
-use crate::design::cases::{celsius, ToleranceCase};
-use crate::design::monte_carlo::{McResult, Stats};
-use crate::design::problems::{causes, Cause};
-use crate::design::study::{Criterion, DesignPoint, Envelope, ImpactResult, Study};
-use crate::design::verdict::{DesignVerdict, Status};
+use crate::design::AttachmentDemand;
+use crate::design::{causes, Cause};
+use crate::design::{celsius, ToleranceCase};
+use crate::design::{Criterion, DesignPoint, Envelope, ImpactResult, Study};
+use crate::design::{DesignVerdict, Status};
+use crate::design::{McResult, Stats};
 use crate::package::inferred_note;
 use crate::table::{num, q, q_opt, Cell, Table};
 use crate::units::{Shown, UnitSystem};
@@ -25,7 +25,7 @@ pub fn case_headers(s: &Study) -> Vec<String> {
     if s.cases.iter().all(|c| c.crush_factor.is_some()) {
         h.push("strength factor [-]".into());
     } else {
-        for z in crate::design::cases::zone_names(&s.package) {
+        for z in crate::design::zone_names(&s.package) {
             h.push(format!("strength factor {z} [-]"));
         }
     }
@@ -53,7 +53,7 @@ pub fn case_cells(s: &Study, ci: usize) -> Vec<Cell> {
 /// The case list a "case" column refers to, for the JSON files: index, label, factors and
 /// temperature (C).
 pub fn case_list_json(s: &Study) -> serde_json::Value {
-    let zones = crate::design::cases::zone_names(&s.package);
+    let zones = crate::design::zone_names(&s.package);
     serde_json::Value::Array(
         s.cases
             .iter()
@@ -89,7 +89,7 @@ fn factor(f: f64) -> Cell {
 /// The list of tolerance cases: index, label, factors, temperature, and the mass and zone
 /// strengths they give.
 pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
-    let zones = crate::design::cases::zone_names(&s.package);
+    let zones = crate::design::zone_names(&s.package);
     let mut h = case_headers(s);
     h.push("label".into());
     h.push(u.header("mass", Shown::Mass));
@@ -103,7 +103,7 @@ pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
     for (ci, c) in s.cases.iter().enumerate() {
         let mut row = case_cells(s, ci);
         row.push(c.label.clone().into());
-        let p = crate::design::cases::apply_case(&s.package, c).ok();
+        let p = crate::design::apply_case(&s.package, c).ok();
         row.push(
             p.as_ref()
                 .map_or(Cell::Empty, |p| q(u, Shown::Mass, p.mass)),
@@ -130,7 +130,7 @@ pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
 /// at every temperature makes the temperature cases copies of each other. None when all differ.
 pub fn coinciding_cases_note(s: &Study) -> Option<String> {
     let key = |c: &ToleranceCase| -> Option<Vec<u64>> {
-        let p = crate::design::cases::apply_case(&s.package, c).ok()?;
+        let p = crate::design::apply_case(&s.package, c).ok()?;
         let mut k = vec![p.mass.to_bits()];
         for l in &p.limiters {
             k.extend(
@@ -359,7 +359,7 @@ pub fn problems_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
 /// One row per tolerance case: its factors, mass, zone strengths and its worst values over the
 /// sweep.
 pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
-    let zones = crate::design::cases::zone_names(&s.package);
+    let zones = crate::design::zone_names(&s.package);
     let mut h = case_headers(s);
     h.push(u.header("mass", Shown::Mass));
     for z in &zones {
@@ -390,7 +390,7 @@ pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         let g = best(&|p| p.peak_g);
         let r = best(&|p| p.crush_ratio);
         let m = best(&|p| -p.min_margin);
-        let p = crate::design::cases::apply_case(&s.package, c).ok();
+        let p = crate::design::apply_case(&s.package, c).ok();
         let mut row = case_cells(s, ci);
         row.push(
             p.as_ref()

@@ -7,10 +7,10 @@
 
 use super::fd::inferred_note;
 use super::plots;
-use crate::design::attachment::AttachmentDemand;
-use crate::design::cases::celsius;
-use crate::design::monte_carlo::McResult;
-use crate::design::study::{Envelope, Study};
+use crate::design::celsius;
+use crate::design::AttachmentDemand;
+use crate::design::McResult;
+use crate::design::{Envelope, Study};
 use crate::design::{GoverningRun, KeyCurves};
 use crate::material::{DynamicLaw, PressureLaw};
 use crate::package::End;
@@ -519,10 +519,10 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
     h.push_str("<table class=\"criteria\"><thead><tr><th>criterion</th><th>requirement</th><th>result</th><th>what governs</th></tr></thead><tbody>");
     for c in &r.verdict.checks {
         let (cls, word) = match c.status {
-            crate::design::verdict::Status::Pass => ("pass", "PASS"),
-            crate::design::verdict::Status::Fail => ("fail", "FAIL"),
-            crate::design::verdict::Status::NotChecked => ("dnf", "not checked"),
-            crate::design::verdict::Status::Incomplete => ("fail", "INCOMPLETE"),
+            crate::design::Status::Pass => ("pass", "PASS"),
+            crate::design::Status::Fail => ("fail", "FAIL"),
+            crate::design::Status::NotChecked => ("dnf", "not checked"),
+            crate::design::Status::Incomplete => ("fail", "INCOMPLETE"),
         };
         h.push_str(&format!(
             "<tr><td class=\"text\">{}</td><td class=\"text\">{}</td><td class=\"{cls}\">{word}</td><td class=\"text\">{}</td></tr>",
@@ -585,7 +585,7 @@ pub fn report_html(r: &ReportInput) -> Result<Report, ReportError> {
         h.push_str("<table class=\"problems\"><thead><tr><th>cause</th><th>drops</th><th>cases</th><th>theta [deg]</th><th>detail</th></tr></thead><tbody>");
         for g in &e.verdict.problems {
             let worst = match (g.cause, g.worst) {
-                (crate::design::problems::Cause::OverLimit, Some((v, i))) => format!(
+                (crate::design::Cause::OverLimit, Some((v, i))) => format!(
                     "worst {v:.2} g at {} deg, {}",
                     super::plot_number(e.points[i].theta_deg),
                     s.cases[e.points[i].case].label

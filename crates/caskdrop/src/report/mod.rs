@@ -20,7 +20,7 @@ pub use crate::table::Table;
 
 /// A number for running text: at most three decimals, trailing zeros dropped (1, 0.562, 54.256).
 pub fn plot_number(x: f64) -> String {
-    crate::design::problems::short_number(x)
+    crate::design::short_number(x)
 }
 
 /// The model and its options as text: "planar model, friction none", "paper model (spin

@@ -3,7 +3,7 @@
 //! drop angle with the limits and the CG-over-corner line.
 
 use crate::crush::CrushCurve;
-use crate::design::study::{DesignPoint, Envelope, Study};
+use crate::design::{DesignPoint, Envelope, Study};
 use crate::dynamics::Response;
 use crate::geometry::SolidOfRevolution;
 use crate::package::{End, Package};

@@ -12,7 +12,7 @@ pub fn at(g: &Option<GoverningDrop>) -> String {
     g.as_ref().map_or("-".into(), |d| {
         format!(
             "{} deg, {}",
-            crate::design::problems::short_number(d.theta_deg),
+            crate::design::short_number(d.theta_deg),
             d.case_label
         )
     })

@@ -3,7 +3,7 @@
 //! that are the same package are run once, and the drops of a working set of angles run on all
 //! cores.
 
-use crate::design::cases::zone_names;
+use crate::design::zone_names;
 use crate::design::{DesignError, DesignPoint, Study, SweepAngle};
 use crate::package::Package;
 use serde::Serialize;

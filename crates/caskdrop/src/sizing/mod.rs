@@ -23,14 +23,15 @@
 //! design` runs it); where the full study governs at an angle the working set lacks, that angle
 //! joins it and the optimisation resumes (at most [`MAX_ROUNDS`] rounds).
 
-pub mod eval;
-pub mod spec;
-pub mod window;
+mod eval;
+mod spec;
+mod window;
 
 pub use eval::{distinct_cases, with_strengths, zone_strengths, Criteria, Evaluator};
 pub use spec::{
     BoundList, Margins, Objective, ParseError, Range, StrengthBound, Tie, TieList, VaryList,
 };
+pub use window::default_factors;
 pub use window::{strength_window, StrengthWindow, WindowRow};
 
 use crate::design::{DesignError, DesignPoint, Envelope, Study};
@@ -276,7 +277,7 @@ impl Binding {
     /// 3.100 in more crush than it has at 60.00 g".
     pub fn describe(&self, u: UnitSystem) -> String {
         let a = &self.at;
-        let th = crate::design::problems::short_number(a.theta_deg);
+        let th = crate::design::short_number(a.theta_deg);
         match self.constraint {
             Constraint::PeakG => format!(
                 "at {th} deg ({}) the peak g is {:.2} g, {:.2} g over the {:.2} g allowed",
