@@ -105,3 +105,92 @@ fn the_governing_drops_are_the_envelope_points_run_once() {
     assert!((end.available / caskdrop::units::INCH - 17.659).abs() < 1e-3);
     assert!(out.drops_run >= e.points.len());
 }
+
+#[test]
+fn the_size_command_writes_a_deck_that_holds_its_strengths_or_none_when_infeasible() {
+    use caskdrop::commands::{DeckHeader, SizingSpec};
+    use caskdrop::SizeSpec;
+    // an end drop alone on the calibrated built-in deck: one angle, a small budget
+    let spec = SizeSpec {
+        deck: DeckSource::Builtin,
+        theta_step_deg: 15.0,
+        angles: Some(vec![90.0]),
+        options: DropOptions::default(),
+        sizing: SizingSpec {
+            max_evaluations: 12,
+            screen_step_deg: 15.0,
+            ..SizingSpec::default()
+        },
+        write_deck: Some(DeckHeader {
+            lines: vec!["Sized by: a test".into()],
+            dir: None,
+        }),
+    };
+    let out = commands::size(&spec, &|_| {}).expect("sizing runs");
+    let r = &out.result;
+    // every zone varied (an empty vary list means all of them)
+    assert_eq!(r.zones.len(), 3, "{:?}", r.zones);
+    match &out.deck_text {
+        Some(text) => {
+            assert!(r.feasible);
+            assert!(text.starts_with("# Sized by: a test"), "{}", &text[..80]);
+            // the written deck, read back, carries the sized strengths (in its own units, to
+            // the 7 significant digits it is written with)
+            let back = commands::check(&CheckSpec {
+                deck: DeckSource::Text {
+                    text: text.clone(),
+                    name: "sized.toml".into(),
+                },
+                scale: 1.0,
+            })
+            .expect("the sized deck parses");
+            let got = caskdrop::sizing::zone_strengths(&back.package);
+            for ((z, pa), want) in got.iter().zip(r.strengths()) {
+                assert_eq!(z, &want.0);
+                assert!((pa / want.1 - 1.0).abs() < 1e-6, "{z}: {pa} vs {}", want.1);
+            }
+        }
+        None => assert!(!r.feasible, "feasible but no deck text"),
+    }
+    // an angle that is not a sweep angle is an error naming it, not a panic
+    let e = commands::size(
+        &SizeSpec {
+            angles: Some(vec![7.0]),
+            ..spec
+        },
+        &|_| {},
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("angle 7 deg is not a sweep angle"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_validate_command_runs_table_1_and_the_similitude_check() {
+    use caskdrop::{ValidateOutput, ValidateSpec};
+    let out: ValidateOutput = commands::validate(&ValidateSpec {
+        similitude: true,
+        ..ValidateSpec::new(DeckSource::Builtin, DropOptions::default())
+    })
+    .expect("validation runs");
+    let ids: Vec<&str> = out.report.cases.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, ["A", "B", "C", "D1", "D2"]);
+    // three quantities per case, at full size and at the tests' quarter scale scaled up
+    let sim = out.similitude.expect("asked for");
+    assert_eq!(sim.rows.len(), 15);
+    assert_eq!(sim.scale, 0.25);
+    // gravity does not scale: the two differ, but by little (a few % at most, paper section 5)
+    for row in &sim.rows {
+        let d = row.difference_percent.expect("both ran");
+        assert!(d.abs() < 10.0, "{} {:?}: {d} %", row.id, row.quantity);
+    }
+    // a tests file that does not exist is an error naming it
+    let e = commands::validate(&ValidateSpec {
+        tests: caskdrop::TestsSource::File("no-such-tests.json".into()),
+        ..ValidateSpec::new(DeckSource::Builtin, DropOptions::default())
+    })
+    .unwrap_err();
+    assert!(e.to_string().contains("no-such-tests.json"), "{e}");
+}
