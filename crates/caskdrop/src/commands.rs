@@ -10,27 +10,35 @@
 
 use crate::accelerogram::{
     analyze, compare_with_prediction, read_csv, AccelReport, Accelerogram, AccelerogramError,
-    AnalysisOptions, CompareError, ImportOptions, TestComparison,
+    CompareError, TestComparison,
 };
+pub use crate::accelerogram::{AnalysisOptions, FilterSpec, ImportOptions};
 use crate::crush::{drop_angle, CrushCurve, CrushError, CrushSettings};
 use crate::deck::{
     builtin_example, load_deck, parse_deck, parse_design, read_deck_text, DeckError,
     HISTAR100_NAME, HISTAR100_TOML,
 };
 use crate::deck::{strengths_deck, DeckEditError};
-use crate::design::DesignSpec;
+pub use crate::design::{check_step, DesignSpec, DesignVerdict};
 use crate::dynamics::{Model, Response};
 use crate::package::{End, Package};
 use crate::pipeline::{run_drop, DropError, DropOptions};
-use crate::sizing::{SizingError, SizingResult, SizingSpec, StrengthWindow};
-use crate::validation::calibrate::{CalibrationReport, CalibrationSpec};
-use crate::validation::cross::{default_fit, default_folds, CrossReport};
+pub use crate::sizing::{
+    BoundList, Margins, Objective, SizingError, SizingResult, SizingSpec, SpecItem, StrengthWindow,
+    TieList, VaryList,
+};
+use crate::validation::cross::{default_fit, default_folds};
 use crate::validation::deck_edit::calibrated_deck;
-use crate::validation::params::ParamName;
-use crate::validation::report::{similitude_at, validate_at, SimilitudeReport, ValidationReport};
-use crate::validation::runner::AccelAt;
+use crate::validation::report::{similitude_at, validate_at};
 use crate::validation::tests_file::TestsFile;
-use crate::validation::ValidationError;
+
+// the types the specs and outputs of the validation commands are made of
+pub use crate::validation::calibrate::{CalibrationReport, CalibrationSpec, Weights};
+pub use crate::validation::cross::{CrossReport, Folds};
+pub use crate::validation::params::{ParamName, TieSpec};
+pub use crate::validation::report::{SimilitudeReport, ValidationReport};
+pub use crate::validation::runner::AccelAt;
+pub use crate::validation::{Setting, ValidationError};
 use std::path::PathBuf;
 
 /// Replica scales a command accepts (model / full size): lengths s, masses s^3, inertia s^5.
@@ -117,6 +125,15 @@ impl DeckSource {
             design: parse_design(&text, &name)?,
             text,
             name,
+        })
+    }
+
+    /// The deck's text, as read, and the name it is reported under.
+    pub fn text(&self) -> Result<(String, String), DeckError> {
+        Ok(match self {
+            DeckSource::Builtin => (HISTAR100_TOML.to_string(), HISTAR100_NAME.to_string()),
+            DeckSource::File(p) => (read_deck_text(p)?, p.display().to_string()),
+            DeckSource::Text { text, name } => (text.clone(), name.clone()),
         })
     }
 
@@ -443,8 +460,7 @@ pub struct DesignOutput {
 /// Run a design study ([`DesignRun`]), reporting progress to `progress`.
 pub fn design(run: &DesignRun, progress: &dyn Progress) -> Result<DesignOutput, CommandError> {
     use crate::design::{
-        attachment_of, check_step, design_verdict, governing_runs, key_curves, study::check_study,
-        Study,
+        attachment_of, check_step, check_study, design_verdict, governing_runs, key_curves, Study,
     };
     use std::sync::atomic::{AtomicUsize, Ordering};
     let deck = run.deck.read()?;
@@ -737,7 +753,7 @@ pub struct SizeOutput {
 
 /// Size a deck's crush strengths ([`SizeSpec`]); `progress` hears each round's news.
 pub fn size(spec: &SizeSpec, progress: &(dyn Fn(&str) + Sync)) -> Result<SizeOutput, CommandError> {
-    use crate::design::{check_step, study::check_study, Study};
+    use crate::design::{check_step, check_study, Study};
     use crate::sizing::{zone_strengths, SizingError, SpecItem};
     let deck = spec.deck.read()?;
     let start = std::time::Instant::now();
@@ -794,7 +810,7 @@ fn sized_text(
         g.as_ref().map_or("-".to_string(), |d| {
             format!(
                 "{} deg, {}",
-                crate::design::problems::short_number(d.theta_deg),
+                crate::design::short_number(d.theta_deg),
                 d.case_label
             )
         })
@@ -871,7 +887,7 @@ pub fn report(run: &ReportRun, progress: &dyn Progress) -> Result<ReportOutput, 
         .map_err(|e| e.to_string());
     let window = crate::sizing::strength_window(
         &design.study,
-        &crate::sizing::window::default_factors(),
+        &crate::sizing::default_factors(),
         crate::sizing::Margins::default(),
         5f64.max(design.study.theta_step_deg),
     )?;

@@ -9,7 +9,7 @@ use super::material::material;
 use super::range::{COORDINATE, DROP_HEIGHT, MIN_SIZE, PACKAGE_MASS, PART_MASS, PEAK_G};
 use super::raw::{Profile, RawDeck, RawInertiaPart, RawMaterial, RawPackage, S};
 use super::{check_name, Ctx, DeckError};
-use crate::geometry::solid::ProfileError;
+use crate::geometry::ProfileError;
 use crate::geometry::SolidOfRevolution;
 use crate::material::Material;
 use crate::package::{Acceptance, Limiter, Package};

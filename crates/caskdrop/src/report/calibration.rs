@@ -178,3 +178,17 @@ pub fn calibration_tables(r: &CalibrationReport, u: UnitSystem) -> Vec<Table> {
         super::validation::validation_table_titled(&r.after, "Table 1 after calibration", u),
     ]
 }
+
+/// `calibration.json`: the run's metadata, the units, the fit and its tables.
+pub fn calibration_json(
+    r: &CalibrationReport,
+    u: UnitSystem,
+    meta: &crate::table::Metadata,
+) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "fitted values in each parameter's own unit (psi for crush strengths, s/m for dynamic.b); Table 1's: deceleration g (contact force over weight), crush in, duration ms",
+        "calibration": r,
+        "tables": calibration_tables(r, u).iter().map(|t| t.to_json_with(None)).collect::<Vec<_>>(),
+    })
+}

@@ -5,12 +5,12 @@
 //! different factors), the weight factor and the temperature. Decelerations are accelerometer
 //! readings: the contact force over the weight, z F / (M g), at the CG.
 
-use crate::design::attachment::AttachmentDemand;
-use crate::design::cases::{celsius, ToleranceCase};
-use crate::design::monte_carlo::{McResult, Stats};
-use crate::design::problems::{causes, Cause};
-use crate::design::study::{Criterion, DesignPoint, Envelope, ImpactResult, Study};
-use crate::design::verdict::{DesignVerdict, Status};
+use crate::design::AttachmentDemand;
+use crate::design::{causes, Cause};
+use crate::design::{celsius, ToleranceCase};
+use crate::design::{Criterion, DesignPoint, Envelope, ImpactResult, Study};
+use crate::design::{DesignVerdict, Status};
+use crate::design::{McResult, Stats};
 use crate::package::inferred_note;
 use crate::table::{num, q, q_opt, Cell, Table};
 use crate::units::{Shown, UnitSystem};
@@ -25,7 +25,7 @@ pub fn case_headers(s: &Study) -> Vec<String> {
     if s.cases.iter().all(|c| c.crush_factor.is_some()) {
         h.push("strength factor [-]".into());
     } else {
-        for z in crate::design::cases::zone_names(&s.package) {
+        for z in crate::design::zone_names(&s.package) {
             h.push(format!("strength factor {z} [-]"));
         }
     }
@@ -53,7 +53,7 @@ pub fn case_cells(s: &Study, ci: usize) -> Vec<Cell> {
 /// The case list a "case" column refers to, for the JSON files: index, label, factors and
 /// temperature (C).
 pub fn case_list_json(s: &Study) -> serde_json::Value {
-    let zones = crate::design::cases::zone_names(&s.package);
+    let zones = crate::design::zone_names(&s.package);
     serde_json::Value::Array(
         s.cases
             .iter()
@@ -89,7 +89,7 @@ fn factor(f: f64) -> Cell {
 /// The list of tolerance cases: index, label, factors, temperature, and the mass and zone
 /// strengths they give.
 pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
-    let zones = crate::design::cases::zone_names(&s.package);
+    let zones = crate::design::zone_names(&s.package);
     let mut h = case_headers(s);
     h.push("label".into());
     h.push(u.header("mass", Shown::Mass));
@@ -103,7 +103,7 @@ pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
     for (ci, c) in s.cases.iter().enumerate() {
         let mut row = case_cells(s, ci);
         row.push(c.label.clone().into());
-        let p = crate::design::cases::apply_case(&s.package, c).ok();
+        let p = crate::design::apply_case(&s.package, c).ok();
         row.push(
             p.as_ref()
                 .map_or(Cell::Empty, |p| q(u, Shown::Mass, p.mass)),
@@ -130,7 +130,7 @@ pub fn cases_table(s: &Study, u: UnitSystem) -> Table {
 /// at every temperature makes the temperature cases copies of each other. None when all differ.
 pub fn coinciding_cases_note(s: &Study) -> Option<String> {
     let key = |c: &ToleranceCase| -> Option<Vec<u64>> {
-        let p = crate::design::cases::apply_case(&s.package, c).ok()?;
+        let p = crate::design::apply_case(&s.package, c).ok()?;
         let mut k = vec![p.mass.to_bits()];
         for l in &p.limiters {
             k.extend(
@@ -359,7 +359,7 @@ pub fn problems_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
 /// One row per tolerance case: its factors, mass, zone strengths and its worst values over the
 /// sweep.
 pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
-    let zones = crate::design::cases::zone_names(&s.package);
+    let zones = crate::design::zone_names(&s.package);
     let mut h = case_headers(s);
     h.push(u.header("mass", Shown::Mass));
     for z in &zones {
@@ -390,7 +390,7 @@ pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
         let g = best(&|p| p.peak_g);
         let r = best(&|p| p.crush_ratio);
         let m = best(&|p| -p.min_margin);
-        let p = crate::design::cases::apply_case(&s.package, c).ok();
+        let p = crate::design::apply_case(&s.package, c).ok();
         let mut row = case_cells(s, ci);
         row.push(
             p.as_ref()
@@ -586,4 +586,73 @@ pub fn monte_carlo_tables(s: &Study, r: &McResult, u: UnitSystem) -> Vec<Table> 
     }
     x.note(DECEL_NOTE);
     vec![d, x]
+}
+
+/// Every table of a design study, named as its files are (`verdict`, `cases`, `points`,
+/// `problems`, `governing`, `tolerance`, `attachment`, and `monte_carlo`, `exceedance` when a
+/// Monte Carlo study ran), in the order they are printed.
+pub fn design_tables(
+    s: &Study,
+    e: &Envelope,
+    attachment: &[(usize, Vec<AttachmentDemand>)],
+    v: &DesignVerdict,
+    mc: Option<&McResult>,
+    u: UnitSystem,
+) -> Vec<(String, Table)> {
+    let mut out = vec![
+        ("verdict".to_string(), verdict_table(s, v)),
+        ("cases".into(), cases_table(s, u)),
+        ("points".into(), points_table(s, e, u)),
+        ("problems".into(), problems_table(s, e, u)),
+        ("governing".into(), governing_table(s, e, u)),
+        ("tolerance".into(), tolerance_table(s, e, u)),
+        ("attachment".into(), attachment_table(s, e, attachment, u)),
+    ];
+    if let Some(r) = mc {
+        let mut ts = monte_carlo_tables(s, r, u).into_iter();
+        for name in ["monte_carlo", "exceedance"] {
+            if let Some(t) = ts.next() {
+                out.push((name.into(), t));
+            }
+        }
+    }
+    out
+}
+
+/// `envelope.json`: the metadata, the units (SI), the case list the points refer to by index,
+/// the sweep angles, the envelope and the verdict by criterion.
+pub fn envelope_json(
+    s: &Study,
+    e: &Envelope,
+    v: &DesignVerdict,
+    attachment: &[(usize, Vec<AttachmentDemand>)],
+    meta: &crate::table::Metadata,
+) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "SI: lengths m, times s, masses kg, forces N, temperatures K, angles deg (theta_deg); decelerations g (contact force over weight at the CG)",
+        "cases": s.cases,
+        "angles": s.angles,
+        "theta_step_deg": s.theta_step_deg,
+        "verdict": v,
+        "attachment": attachment,
+        "envelope": e,
+    })
+}
+
+/// `monte_carlo_samples.json`: the metadata, the units and every sample.
+pub fn monte_carlo_samples_json(r: &McResult, meta: &crate::table::Metadata) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "SI: crush m, theta deg; peak g (contact force over weight at the CG)",
+        "samples": r.samples,
+    })
+}
+
+/// The verdict line of a study: PASS or FAIL, with the number of design points and of drops run.
+pub fn verdict_line(v: &DesignVerdict, points: usize, drops_run: usize) -> String {
+    format!(
+        "VERDICT: {} ({points} design points; {drops_run} drops run with the slapdown-critical search)",
+        if v.pass { "PASS" } else { "FAIL" },
+    )
 }

@@ -428,3 +428,58 @@ pub fn similitude_table(r: &SimilitudeReport, u: UnitSystem) -> Table {
     }
     t
 }
+
+/// The units note of the validation's JSON files.
+const TABLE1_UNITS: &str =
+    "Table 1's: deceleration g (contact force over weight), crush in, duration ms; errors %";
+
+/// `validation.json`: the run's metadata, the units, the validation with every case, its table
+/// and the similitude rows when run.
+pub fn validation_json(
+    r: &ValidationReport,
+    similitude: Option<&SimilitudeReport>,
+    u: UnitSystem,
+    meta: &crate::table::Metadata,
+) -> serde_json::Value {
+    let mut json = serde_json::json!({
+        "metadata": meta,
+        "units": TABLE1_UNITS,
+        "validation": r,
+        "table": validation_table(r, u).to_json_with(None),
+    });
+    if let Some(s) = similitude {
+        json["similitude"] = serde_json::to_value(&s.rows).unwrap_or_default();
+    }
+    json
+}
+
+/// `validation.md`: the validation table, the error summary, the slapdown band and the
+/// similitude table when run, as Markdown.
+pub fn validation_markdown(
+    r: &ValidationReport,
+    similitude: Option<&SimilitudeReport>,
+    u: UnitSystem,
+) -> String {
+    let mut md = validation_table(r, u).to_markdown();
+    md.push('\n');
+    md.push_str(&summary_table(r).to_markdown());
+    if let Some(b) = band_table(r) {
+        md.push('\n');
+        md.push_str(&b.to_markdown());
+    }
+    if let Some(s) = similitude {
+        md.push('\n');
+        md.push_str(&similitude_table(s, u).to_markdown());
+    }
+    md
+}
+
+/// `cross.json`: the run's metadata, the units, every fold and the tables.
+pub fn cross_json(r: &CrossReport, meta: &crate::table::Metadata) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": TABLE1_UNITS,
+        "cross_validation": r,
+        "tables": cross_tables(r).iter().map(|t| t.to_json_with(None)).collect::<Vec<_>>(),
+    })
+}
