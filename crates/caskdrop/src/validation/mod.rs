@@ -15,7 +15,8 @@
 //! let tests = TestsFile::builtin().unwrap();
 //! let model = caskdrop::dynamics::Model::Paper { carry_spin: false };
 //! let report = validate(&package, &tests, model).unwrap();
-//! println!("{}", report.table(caskdrop::units::UnitSystem::Us).to_text());
+//! let table = caskdrop::report::validation::validation_table(&report, caskdrop::UnitSystem::Us);
+//! println!("{}", table.to_text());
 //! ```
 
 pub mod calibrate;
