@@ -21,7 +21,7 @@ Errors are :class:`CaskdropError` subclasses carrying the library's message: a
 from __future__ import annotations
 
 import os
-from typing import Any, Callable, Dict, List, Optional, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _native
 from ._tables import Columns, set_table_type, table, table_type, to_native
@@ -37,6 +37,8 @@ __all__ = [
     "DropResult",
     "DesignResult",
     "MonteCarloResult",
+    "SizingResult",
+    "StrengthWindow",
     "AccelResult",
     "ValidationResult",
     "accel",
@@ -52,6 +54,7 @@ __all__ = [
 ]
 
 Progress = Optional[Callable[[int], Any]]
+Messages = Optional[Callable[[str], Any]]
 Friction = Union[None, str, float]
 
 
@@ -102,6 +105,85 @@ def _count(name: str, v: Any, lo: int = 0) -> int:
     if n != v or n < lo or n >= 2**64:
         raise InputError(f"{name} {v!r}: expected a whole number from {lo} to 2^64 - 1")
     return n
+
+
+# ---- the sizing's declaration as the library's strings (parsed, and checked, by the library)
+
+
+def _zone_list(name: str, v: Union[str, Sequence[str]]) -> str:
+    if isinstance(v, str):
+        return v
+    items = [str(z) for z in v]
+    if any("," in z for z in items):
+        raise InputError(f"{name} {v!r}: a zone name has no comma")
+    return ",".join(items)
+
+
+def _vary_text(v: Union[None, str, Sequence[str]]) -> Optional[str]:
+    return None if v is None else _zone_list("vary", v)
+
+
+def _pressure_text(x: Union[float, int, str]) -> str:
+    """A pressure as the library reads it: a number is Pa; a text carries its unit."""
+    if isinstance(x, str):
+        return x.strip()
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise InputError(f"bounds: {x!r}: expected a pressure in Pa or a text with a unit")
+    return f"{float(x)!r} Pa"
+
+
+def _bounds_text(b: Union[None, str, Mapping[str, Any]]) -> Optional[str]:
+    if b is None or isinstance(b, str):
+        return b
+    items = []
+    for zone, r in b.items():
+        if isinstance(r, str):
+            rng = r.strip()
+        else:
+            try:
+                lo, hi = r
+            except (TypeError, ValueError):
+                raise InputError(
+                    f"bounds: zone {zone}: {r!r}: expected (lo, hi) in Pa or as texts with a "
+                    "unit, or a text LO..HI with a unit (e.g. '1000..4000 psi')"
+                ) from None
+            rng = f"{_pressure_text(lo)}..{_pressure_text(hi)}"
+        items.append(f"{zone}={rng}")
+    return ",".join(items)
+
+
+def _tie_text(t: Union[None, str, Sequence[str], Mapping[str, Any]]) -> Optional[str]:
+    if t is None or isinstance(t, str):
+        return t
+    if not isinstance(t, Mapping):
+        return _zone_list("tie", t)
+    items = []
+    for zone, to in t.items():
+        if isinstance(to, str):
+            items.append(f"{zone}={to}")
+        else:
+            try:
+                ratio, other = to
+            except (TypeError, ValueError):
+                raise InputError(
+                    f"tie: zone {zone}: {to!r}: expected another zone's name or (ratio, zone)"
+                ) from None
+            items.append(f"{zone}={float(ratio)!r}*{other}")
+    return ",".join(items)
+
+
+def _margin_text(m: Union[str, Mapping[str, Union[float, str]]]) -> str:
+    if isinstance(m, str):
+        return m
+    return ",".join(
+        f"{k}={v.strip() if isinstance(v, str) else repr(float(v))}" for k, v in m.items()
+    )
+
+
+def _call_text(what: str, args: List[Tuple[str, Any, Any]], deck: "Deck") -> str:
+    """How the sized deck's header names the call: the arguments that are not the defaults."""
+    given = ", ".join(f"{k}={v!r}" for k, v, default in args if v != default)
+    return f"caskdrop {__version__} (Python) {what}({given}) on {deck.name}"
 
 
 def _deck_from_state(text: str, name: str, base_dir: Optional[str], scale: float) -> "Deck":
@@ -241,6 +323,106 @@ class Deck:
         return self.study(theta_step, model, friction, paper_spin).monte_carlo(
             samples, seed, progress=progress
         )
+
+    def size(
+        self,
+        vary: Union[None, str, Sequence[str]] = None,
+        bounds: Union[None, str, Mapping[str, Any]] = None,
+        tie: Union[None, str, Sequence[str], Mapping[str, Any]] = None,
+        margin: Union[str, Mapping[str, Union[float, str]]] = "crush=0%,g=0%",
+        objective: str = "max-margin",
+        theta_step: float = 1.0,
+        screen_step: float = 5.0,
+        angles: Optional[Sequence[float]] = None,
+        max_evaluations: int = 60,
+        model: str = "planar",
+        friction: Friction = "none",
+        paper_spin: bool = False,
+        window: Union[bool, Sequence[float]] = True,
+        progress: Messages = None,
+    ) -> "SizingResult":
+        """Size the zone crush strengths (the CLI's ``size``): the strengths, within bounds and
+        ties, for which every criterion of the deck's acceptance (its peak-g limit, no
+        bottoming, every drop finished) passes over the whole design study with the margins
+        asked for, optimising ``objective``; this deck is the starting point.
+
+        ``vary``: the zones varied (``["E", "K"]`` or ``"zone.E,zone.K"``; default every zone).
+        ``bounds``: per zone, ``{"E": (5e6, 3e7)}`` (Pa), ``{"E": ("1000 psi", "4000 psi")}``,
+        ``{"E": "1000..4000 psi"}`` or the CLI's ``"E=1000..4000psi,K=10..30MPa"`` (default the
+        deck's strength / 4 to x 4). ``tie``: ``{"K": "S"}`` (equal), ``{"K": (1.2, "S")}`` or
+        ``"K=1.2*S"``. ``margin``: kept beyond the acceptance, fractions ``{"crush": 0.1, "g":
+        0.05}`` or ``"crush=10%,g=5%"``: peak g <= (1 - g) x the deck's limit (the way to size for
+        a lower deceleration than the deck's acceptance), crush <= (1 - crush) x the available
+        crush. ``objective``: ``"max-margin"``, ``"min-g"`` or ``"max-crush-margin"``.
+        ``theta_step``: the full study's sweep step (deg, dividing 90); ``screen_step``: the
+        optimiser's working-set step; ``angles``: size on these sweep angles only (deg);
+        ``max_evaluations``: working-set evaluations per round (4 to 10000). ``window``: the
+        strength window at the answer (True: factors 0.5 to 2.0 by 0.15; a sequence: those
+        factors; False: none). ``progress(message)`` is called as the run goes (from worker
+        threads). The GIL is released while it runs (the built-in deck takes about a minute
+        with the defaults).
+
+        Raises :class:`InputError` naming the keyword for a bad declaration."""
+        call = _call_text("Deck.size", [
+            ("vary", vary, None), ("bounds", bounds, None), ("tie", tie, None),
+            ("margin", margin, "crush=0%,g=0%"), ("objective", objective, "max-margin"),
+            ("theta_step", theta_step, 1.0), ("screen_step", screen_step, 5.0),
+            ("angles", angles, None), ("max_evaluations", max_evaluations, 60),
+            ("model", model, "planar"), ("friction", friction, "none"),
+            ("paper_spin", paper_spin, False),
+        ], self)
+        factors = None if isinstance(window, bool) else [float(k) for k in window]
+        raw = _native.size(
+            self._native,
+            _vary_text(vary),
+            _bounds_text(bounds),
+            _tie_text(tie),
+            _margin_text(margin),
+            str(objective),
+            float(theta_step),
+            float(screen_step),
+            None if angles is None else [float(a) for a in angles],
+            _count("max_evaluations", max_evaluations),
+            model,
+            friction,
+            bool(paper_spin),
+            window is not False,
+            factors,
+            progress,
+            call,
+        )
+        return SizingResult(raw)
+
+    def strength_window(
+        self,
+        factors: Optional[Sequence[float]] = None,
+        theta_step: float = 1.0,
+        step: Optional[float] = None,
+        margin: Union[str, Mapping[str, Union[float, str]]] = "crush=0%,g=0%",
+        angles: Optional[Sequence[float]] = None,
+        model: str = "planar",
+        friction: Friction = "none",
+        paper_spin: bool = False,
+    ) -> "StrengthWindow":
+        """The strength window of this deck (the table ``caskdrop report`` writes as
+        strength_window.csv): one common factor k on every zone's crush strength (default 0.5
+        to 2.0 by 0.15) and, per factor, the envelope's highest CG peak g and deepest crush /
+        available crush over the special angles and the sweep angles that are multiples of
+        ``step`` (default 5 deg or ``theta_step``, whichever is larger, as the report), each
+        distinct tolerance case once; the intervals of k where the g criterion, the crush
+        criterion and both pass (with ``margin``, as :meth:`size`)."""
+        raw = _native.strength_window(
+            self._native,
+            None if factors is None else [float(k) for k in factors],
+            float(theta_step),
+            None if step is None else float(step),
+            _margin_text(margin),
+            None if angles is None else [float(a) for a in angles],
+            model,
+            friction,
+            bool(paper_spin),
+        )
+        return StrengthWindow(raw)
 
 
 class Study:
@@ -411,6 +593,174 @@ class MonteCarloResult(_Result):
 
     def __repr__(self) -> str:
         return f"<caskdrop.MonteCarloResult {len(self.samples)} samples, seed {self.seed}>"
+
+
+class StrengthWindow(_Result):
+    """The strength window (:meth:`Deck.strength_window`, and :attr:`SizingResult.window` at
+    the sized strengths): ``table`` with the columns of ``caskdrop report``'s
+    strength_window.csv, SI (``k [-]``, ``p_c Z [Pa]`` and ``p_c Z [psi]`` per zone, ``max peak
+    g CG [g]`` (the contact force over the weight at the CG) and its ``theta [deg]``, ``max
+    crush / available [-]`` and its angle, ``least margin [m]``, ``bottoming drops``,
+    ``unfinished drops``, the slacks and ``verdict`` pass/FAIL per factor); ``g_ok``,
+    ``crush_ok`` and ``feasible``: the intervals (lo, hi) of k where the g criterion, the
+    crush criterion and both pass (edges interpolated linearly between factors; empty: none);
+    ``limit_g``, ``margin_g``, ``margin_crush``, ``drops_per_factor``, ``notes`` and ``text``
+    (the CLI's table, SI)."""
+
+    def __init__(self, raw: Dict[str, Any]):
+        self.raw = raw
+        self.table = table(raw["table"])
+        self.g_ok: List[Tuple[float, float]] = [tuple(v) for v in raw["g_ok"]]
+        self.crush_ok: List[Tuple[float, float]] = [tuple(v) for v in raw["crush_ok"]]
+        self.feasible: List[Tuple[float, float]] = [tuple(v) for v in raw["feasible"]]
+        self.limit_g: float = raw["limit_g"]
+        self.margin_g: float = raw["margin_g"]
+        self.margin_crush: float = raw["margin_crush"]
+        self.drops_per_factor: int = raw["drops_per_factor"]
+        self.notes: List[str] = raw["notes"]
+        self.text = raw["text"]
+
+    def __repr__(self) -> str:
+        w = ", ".join(f"{a:.3f}-{b:.3f}" for a, b in self.feasible) or "none"
+        return f"<caskdrop.StrengthWindow {len(self.table)} factors, window {w}>"
+
+
+class SizingResult(_Result):
+    """A sizing (:meth:`Deck.size`, the CLI's ``size``).
+
+    ``verdict``: ``"FEASIBLE"`` (every criterion passes with its margin on the full study at the
+    sized strengths), ``"INFEASIBLE"`` (nothing within the bounds passes: the strengths are the
+    least infeasible set found, and ``reasons`` say what binds where) or ``"DID NOT FINISH"``
+    (drops of the full study at the answer did not finish: nothing is established);
+    ``feasible`` is True only for the first. A result has no truth value (``if r:`` raises):
+    ask ``r.feasible``.
+
+    ``zones``: per varied zone ``deck [Pa]``, ``sized [Pa]``, ``deck [psi]``, ``sized [psi]``,
+    ``change [%]``, the bounds in Pa and psi, ``tied to``, ``tie ratio [-]``, ``at a bound``;
+    ``strengths_pa`` and ``strengths_psi``: {zone: sized strength}. ``envelope``: the full study
+    before (``deck``) and after (``sized``): ``max peak g CG [g]`` (the contact force over the
+    weight at the CG), ``g margin [-]``, ``max crush / available [-]``, ``crush margin [-]``,
+    the governing angles and cases, ``bottoming drops``, ``unfinished drops``, ``drops``,
+    ``design verdict`` (as ``caskdrop design``, without the margins); ``before`` and ``after``
+    the same as dicts; ``peak_g`` and ``crush_ratio`` of the sized study. ``sensitivities``:
+    d peak g and d crush / available per +1 % of each free zone's strength. ``evaluations``
+    (working-set evaluations), ``full_envelopes``, ``rounds``, ``working_drops``, ``threads``;
+    ``objective``, ``margin_g``, ``margin_crush``, ``limit_g``. ``deck_text``: the sized deck
+    (the input's text with the sized strengths, comments kept, under a header), as ``caskdrop
+    size --out`` writes it; None when not feasible (the CLI writes none then). ``window``: the
+    :class:`StrengthWindow` at the sized strengths (None if not asked). ``text``: the verdict
+    and, when not feasible, why."""
+
+    def __init__(self, raw: Dict[str, Any]):
+        self.raw = raw
+        self.verdict: str = raw["verdict"]
+        self.feasible: bool = raw["feasible"]
+        self.zones = table(raw["zones"])
+        self.envelope = table(raw["envelope"])
+        self.sensitivities = table(raw["sensitivities"])
+        self.before: Dict[str, Any] = raw["before"]
+        self.after: Dict[str, Any] = raw["after"]
+        self.bindings: List[Dict[str, Any]] = raw["bindings"]
+        self.reasons: List[str] = raw["reasons"]
+        self.objective: str = raw["objective"]
+        self.margin_g: float = raw["margin_g"]
+        self.margin_crush: float = raw["margin_crush"]
+        self.limit_g: float = raw["limit_g"]
+        self.evaluations: int = raw["evaluations"]
+        self.full_envelopes: int = raw["full_envelopes"]
+        self.rounds: int = raw["rounds"]
+        self.working_drops: int = raw["working_drops"]
+        self.threads: int = raw["threads"]
+        self.model: str = raw["model"]
+        self.deck_text: Optional[str] = raw["deck_text"]
+        self.window: Optional[StrengthWindow] = (
+            None if raw["window"] is None else StrengthWindow(raw["window"])
+        )
+        names = [str(z) for z in self.zones["zone"]]
+        self.strengths_pa: Dict[str, float] = dict(zip(names, map(float, self.zones["sized [Pa]"])))
+        self.strengths_psi: Dict[str, float] = dict(
+            zip(names, map(float, self.zones["sized [psi]"]))
+        )
+        self.text = self._text()
+
+    @property
+    def peak_g(self) -> float:
+        """The highest CG peak g of the full study at the sized strengths (g)."""
+        return self.after["peak_g"]
+
+    @property
+    def crush_ratio(self) -> float:
+        """The deepest crush / available crush of the full study at the sized strengths."""
+        return self.after["crush_ratio"]
+
+    def _text(self) -> str:
+        lines = []
+        a = self.after
+        lines.append(
+            f"sized: max peak g CG {a['peak_g']:.2f} g (limit {self.limit_g:.1f} g, g margin "
+            f"{100 * a['g_margin']:.1f} %), max crush / available {a['crush_ratio']:.3f} (crush "
+            f"margin {100 * a['crush_margin']:.1f} %), {a['bottoming']} bottoming, "
+            f"{a['unfinished']} unfinished of {a['drops']} drops; margins asked for: g "
+            f"{100 * self.margin_g:.1f} %, crush {100 * self.margin_crush:.1f} %"
+        )
+        for z, pa, psi in zip(self.zones["zone"], self.zones["sized [Pa]"], self.zones["sized [psi]"]):
+            lines.append(f"  zone {z}: {pa / 1e6:.3f} MPa = {psi:.1f} psi")
+        if self.verdict == "DID NOT FINISH":
+            lines.append(
+                f"DID NOT FINISH: {a['unfinished']} drops of the full study at the answer did not "
+                "finish; nothing is established"
+            )
+        elif not self.feasible:
+            lines.append(
+                "INFEASIBLE: no strength set within the bounds passes every criterion with the "
+                "margins; the least infeasible found (above) fails because:"
+            )
+            lines.extend(f"  {r}" for r in self.reasons)
+            stuck = [
+                f"{z} at its {b} bound"
+                for z, b in zip(self.zones["zone"], self.zones["at a bound"])
+                if b is not None
+            ]
+            if stuck:
+                lines.append("  bounds reached: " + ", ".join(stuck))
+        lines.append(
+            f"SIZING: {self.verdict} ({self.evaluations} working-set evaluations, "
+            f"{self.full_envelopes} full-study envelopes, {self.rounds} rounds)"
+        )
+        return "\n".join(lines)
+
+    def __bool__(self) -> bool:
+        raise TypeError(
+            "a SizingResult has no truth value: ask r.feasible (True only for FEASIBLE) or "
+            "r.verdict"
+        )
+
+    def deck(self) -> "Deck":
+        """The sized deck, read (raises :class:`InputError` when the sizing is not feasible)."""
+        if self.deck_text is None:
+            raise InputError(f"no sized deck: the sizing is {self.verdict}")
+        return load_deck(self.deck_text, name="<sized deck>")
+
+    def write_deck(self, path: Union[str, os.PathLike]) -> None:
+        """Write the sized deck to ``path`` atomically (a temporary file in the same folder,
+        then renamed); raises :class:`InputError` when the sizing is not feasible or ``path``
+        exists (never over an input: remove it first)."""
+        if self.deck_text is None:
+            raise InputError(f"no sized deck written: the sizing is {self.verdict}")
+        path = os.fspath(path)
+        if os.path.exists(path):
+            raise InputError(f"{path}: exists; the sized deck is never written over a file")
+        tmp = f"{path}.tmp-{os.getpid()}"
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(self.deck_text)
+        os.replace(tmp, path)
+
+    def __repr__(self) -> str:
+        z = ", ".join(f"{k} {v / 1e6:.3f} MPa" for k, v in self.strengths_pa.items())
+        return (
+            f"<caskdrop.SizingResult {self.verdict}: {z}; peak g {self.peak_g:.2f}, crush / "
+            f"available {self.crush_ratio:.3f}; {self.evaluations} evaluations>"
+        )
 
 
 class AccelResult:

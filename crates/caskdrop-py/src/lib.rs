@@ -11,6 +11,7 @@ pub mod cols;
 pub mod deck;
 pub mod errors;
 pub mod options;
+pub mod size;
 pub mod study;
 
 use pyo3::prelude::*;
@@ -23,5 +24,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<study::PyStudy>()?;
     m.add_function(wrap_pyfunction!(accelerogram::accel, m)?)?;
     m.add_function(wrap_pyfunction!(accelerogram::validate, m)?)?;
+    m.add_function(wrap_pyfunction!(size::size, m)?)?;
+    m.add_function(wrap_pyfunction!(size::strength_window, m)?)?;
     Ok(())
 }
