@@ -253,8 +253,16 @@ class Deck:
         """The static force-crush curve of a limiter (``"top"`` or ``"bottom"``) at drop angle
         ``theta`` deg (the CLI's ``fd --csv``, every point, SI): ``d [m]``, ``F [N]``,
         ``F/Mg [g]``, ``d_ext [m]``, ``d_int [m]``, ``crushing``, the areas per zone
-        ``A_ext Z [m^2]`` and ``A_int Z [m^2]``, ``energy [J]``; ``steps`` crush increments.
-        ``.attrs`` holds the angle, the limiter, the available crush and the lock-up crush."""
+        ``A_ext Z [m^2]`` and ``A_int Z [m^2]``, ``energy [J]``, and beyond the CSV the force
+        each zone carries at the crushing interface ``F_zone Z [N]`` (they add up to ``F``) and
+        the external footprint's force centroid ``centroid_u [m]``; ``steps`` crush increments.
+        ``.attrs`` holds the angle, the limiter, ``available [m]``, the strain measure the curve
+        was computed with (``strain``: the deck's ``[crush] strain``, ``total``,
+        ``per-interface`` or ``local``, and ``strain_definition``), the lock-up onset
+        ``lockup_crush [m]`` (honeycomb at the crushing interface first reaches its lock-up
+        strain) and the lock-up stiffening ``stiffening_crush [m]`` (the force first exceeds
+        the plateau force of the same footprint by ``stiffening_surcharge [-]``, 10 %), each
+        also over the available crush; both equal the available crush when never reached."""
         cols, attrs = self._native.fd(float(theta), limiter, int(steps))
         return table(cols, attrs)
 

@@ -336,7 +336,10 @@ impl PyDeck {
     }
 
     /// The static F-d curve of a limiter at a drop angle (`caskdrop fd`), every point, SI:
-    /// (columns, attributes).
+    /// (columns, attributes). Beyond the CLI's CSV columns: the force each zone carries at the
+    /// crushing interface and the external footprint's force centroid; the attributes carry the
+    /// lock-up onset and stiffening crush and the strain measure the curve was computed with
+    /// (what the CSV's notes say).
     #[pyo3(signature = (theta, limiter="top", steps=400))]
     fn fd<'py>(
         &self,
@@ -384,6 +387,10 @@ impl PyDeck {
             t.f64(format!("A_int {z} [m^2]"), a.iter().copied());
         }
         t.f64("energy [J]", c.energy.iter().copied());
+        for (z, f) in c.zone_names.iter().zip(&c.zone_force) {
+            t.f64(format!("F_zone {z} [N]"), f.iter().copied());
+        }
+        t.f64("centroid_u [m]", c.centroid_u.iter().copied());
         let attrs = PyDict::new(py);
         attrs.set_item("package", &p.name)?;
         attrs.set_item("limiter", end.name())?;
@@ -391,6 +398,15 @@ impl PyDeck {
         attrs.set_item("scale", p.scale)?;
         attrs.set_item("available [m]", c.available)?;
         attrs.set_item("lockup_crush [m]", c.lockup_crush)?;
+        attrs.set_item("lockup_crush / available [-]", c.lockup_crush / c.available)?;
+        attrs.set_item("stiffening_crush [m]", c.stiffening_crush)?;
+        attrs.set_item(
+            "stiffening_crush / available [-]",
+            c.stiffening_crush / c.available,
+        )?;
+        attrs.set_item("stiffening_surcharge [-]", c.stiffening_surcharge())?;
+        attrs.set_item("strain", c.strain.text())?;
+        attrs.set_item("strain_definition", c.strain.definition())?;
         attrs.set_item("envelope_support [m]", c.envelope_support)?;
         Ok((t.to_py(py)?, attrs))
     }

@@ -15,9 +15,9 @@ use caskdrop::design::problems::short_number;
 use caskdrop::design::{check_step, Study};
 use caskdrop::sizing::window::default_factors;
 use caskdrop::sizing::{
-    size as run_sizing, strength_window as window_of, with_strengths, zone_strengths, BoundList, EnvelopeSummary,
-    GoverningDrop, Margins, Objective, SizingError, SizingResult, SizingSpec, SpecItem,
-    StrengthWindow, TieList, VaryList,
+    size as run_sizing, strength_window as window_of, with_strengths, zone_strengths, BoundList,
+    EnvelopeSummary, GoverningDrop, Margins, Objective, SizingError, SizingResult, SizingSpec,
+    SpecItem, StrengthWindow, TieList, VaryList,
 };
 use caskdrop::units::{Shown, UnitSystem, PSI};
 use caskdrop::validation::deck_edit::strengths_deck;
