@@ -656,8 +656,9 @@ class SizingResult(_Result):
     ``objective``, ``margin_g``, ``margin_crush``, ``limit_g``. ``deck_text``: the sized deck
     (the input's text with the sized strengths, comments kept, under a header), as ``caskdrop
     size --out`` writes it; None when not feasible (the CLI writes none then). ``window``: the
-    :class:`StrengthWindow` at the sized strengths (None if not asked). ``text``: the verdict
-    and, when not feasible, why."""
+    :class:`StrengthWindow` at the sized strengths (None if not asked). ``text``: what ``caskdrop
+    --units si size`` prints (the strengths, the envelope before and after, the sensitivities,
+    the verdict and, when not feasible, why)."""
 
     def __init__(self, raw: Dict[str, Any]):
         self.raw = raw
@@ -689,7 +690,15 @@ class SizingResult(_Result):
         self.strengths_psi: Dict[str, float] = dict(
             zip(names, map(float, self.zones["sized [psi]"]))
         )
-        self.text = self._text()
+        # the CLI's printed tables and verdict (SI); a run whose drops did not finish is said so
+        # first (the library's verdict line says INFEASIBLE for it)
+        text = raw["text"]
+        if self.verdict == "DID NOT FINISH":
+            text = (
+                f"DID NOT FINISH: {self.after['unfinished']} drops of the full study at the answer "
+                "did not finish; nothing is established\n" + text
+            )
+        self.text = text
 
     @property
     def peak_g(self) -> float:
@@ -700,42 +709,6 @@ class SizingResult(_Result):
     def crush_ratio(self) -> float:
         """The deepest crush / available crush of the full study at the sized strengths."""
         return self.after["crush_ratio"]
-
-    def _text(self) -> str:
-        lines = []
-        a = self.after
-        lines.append(
-            f"sized: max peak g CG {a['peak_g']:.2f} g (limit {self.limit_g:.1f} g, g margin "
-            f"{100 * a['g_margin']:.1f} %), max crush / available {a['crush_ratio']:.3f} (crush "
-            f"margin {100 * a['crush_margin']:.1f} %), {a['bottoming']} bottoming, "
-            f"{a['unfinished']} unfinished of {a['drops']} drops; margins asked for: g "
-            f"{100 * self.margin_g:.1f} %, crush {100 * self.margin_crush:.1f} %"
-        )
-        for z, pa, psi in zip(self.zones["zone"], self.zones["sized [Pa]"], self.zones["sized [psi]"]):
-            lines.append(f"  zone {z}: {pa / 1e6:.3f} MPa = {psi:.1f} psi")
-        if self.verdict == "DID NOT FINISH":
-            lines.append(
-                f"DID NOT FINISH: {a['unfinished']} drops of the full study at the answer did not "
-                "finish; nothing is established"
-            )
-        elif not self.feasible:
-            lines.append(
-                "INFEASIBLE: no strength set within the bounds passes every criterion with the "
-                "margins; the least infeasible found (above) fails because:"
-            )
-            lines.extend(f"  {r}" for r in self.reasons)
-            stuck = [
-                f"{z} at its {b} bound"
-                for z, b in zip(self.zones["zone"], self.zones["at a bound"])
-                if b is not None
-            ]
-            if stuck:
-                lines.append("  bounds reached: " + ", ".join(stuck))
-        lines.append(
-            f"SIZING: {self.verdict} ({self.evaluations} working-set evaluations, "
-            f"{self.full_envelopes} full-study envelopes, {self.rounds} rounds)"
-        )
-        return "\n".join(lines)
 
     def __bool__(self) -> bool:
         raise TypeError(

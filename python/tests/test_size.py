@@ -66,6 +66,11 @@ def summary_counts(stdout: str):
     return m.group(1), int(m.group(2)), int(m.group(3)), int(m.group(4))
 
 
+def untimed(text: str) -> str:
+    """The printed sizing without its wall times (the SIZING line's parenthesis)."""
+    return re.sub(r"^(SIZING: [A-Z ]+) \(.*\)$", r"\1", text.strip(), flags=re.M)
+
+
 def check_strengths_and_envelope(r, stdout: str):
     """The strengths, envelope and sensitivity tables of the CLI against the result."""
     z = table_rows(stdout, "caskdrop size: zone crush strengths")
@@ -107,6 +112,8 @@ def test_a_feasible_sizing_matches_the_cli_and_its_sized_deck(cli, tmp_path, dec
     assert r.feasible and r.verdict == "FEASIBLE"
     assert (r.evaluations, r.full_envelopes, r.rounds) == (evaluations, envelopes, rounds)
     check_strengths_and_envelope(r, p.stdout)
+    # and the whole printed answer is the CLI's, but for the wall times
+    assert untimed(r.text) == untimed(p.stdout)
     # the sizing passes the acceptance on the full study at the sized strengths
     assert r.peak_g <= r.limit_g and r.after["bottoming"] == 0 and r.after["unfinished"] == 0
     # the sized deck: the CLI's file and Python's text are the same deck under their headers
@@ -166,6 +173,7 @@ def test_an_infeasible_sizing_says_so_plainly_as_the_cli(cli, tmp_path, deck):
         r.deck()
     assert (r.evaluations, r.full_envelopes, r.rounds) == (evaluations, envelopes, rounds)
     check_strengths_and_envelope(r, p.stdout)
+    assert untimed(r.text) == untimed(p.stdout)
     # the CLI's reasons, word for word (SI)
     lines = p.stdout.splitlines()
     k = next(i for i, l in enumerate(lines) if l.startswith("INFEASIBLE:"))

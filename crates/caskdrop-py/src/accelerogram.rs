@@ -278,6 +278,10 @@ pub fn validate<'py>(
     d.set_item("table", t.to_py(py)?)?;
     d.set_item("summary", s.to_py(py)?)?;
     d.set_item("report", to_py(py, &rep)?)?;
-    d.set_item("text", rep.table(caskdrop::units::UnitSystem::Us).to_text())?;
+    d.set_item(
+        "text",
+        caskdrop::report::validation::validation_table(&rep, caskdrop::units::UnitSystem::Us)
+            .to_text(),
+    )?;
     Ok(d)
 }

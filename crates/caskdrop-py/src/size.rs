@@ -13,6 +13,7 @@ use crate::options::drop_options;
 use caskdrop::deck::parse_deck;
 use caskdrop::design::problems::short_number;
 use caskdrop::design::{check_step, Study};
+use caskdrop::report::size::{size_tables, size_verdict_lines, window_table};
 use caskdrop::sizing::window::default_factors;
 use caskdrop::sizing::{
     size as run_sizing, strength_window as window_of, with_strengths, zone_strengths, BoundList,
@@ -25,6 +26,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::str::FromStr;
 use std::sync::Mutex;
+use std::time::Instant;
 
 /// Evaluations of the working set per round (as the CLI's `size --max-evaluations`).
 pub const EVALUATIONS_RANGE: (usize, usize) = (4, 10_000);
@@ -36,6 +38,7 @@ fn keyword(item: SpecItem) -> &'static str {
         SpecItem::Bounds => "bounds",
         SpecItem::Ties => "tie",
         SpecItem::Step => "screen_step",
+        SpecItem::Angles => "angles",
     }
 }
 
@@ -166,7 +169,7 @@ fn window_to_py<'py>(
     d.set_item("margin_g", w.margins.g)?;
     d.set_item("margin_crush", w.margins.crush)?;
     d.set_item("drops_per_factor", w.drops_per_factor)?;
-    let t = w.table(study, UnitSystem::Si);
+    let t = window_table(w, study, UnitSystem::Si);
     d.set_item("notes", t.notes.clone())?;
     d.set_item("text", t.to_text())?;
     Ok(d)
@@ -315,10 +318,10 @@ fn sized_deck(deck: &PyDeck, r: &SizingResult, study: &Study, call: &str) -> PyR
         header.push(format!(
             "  zone.{} = {} = {} (was {} = {})",
             z.zone,
-            UnitSystem::Si.show(Shown::Pressure, z.after),
             UnitSystem::Us.show(Shown::Pressure, z.after),
-            UnitSystem::Si.show(Shown::Pressure, z.before),
-            UnitSystem::Us.show(Shown::Pressure, z.before)
+            UnitSystem::Si.show(Shown::Pressure, z.after),
+            UnitSystem::Us.show(Shown::Pressure, z.before),
+            UnitSystem::Si.show(Shown::Pressure, z.before)
         ));
     }
     let text =
@@ -345,8 +348,20 @@ fn result_to_py<'py>(
     r: &SizingResult,
     window: Option<(&Study, &StrengthWindow)>,
     call: &str,
+    timing: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
+    // what `caskdrop --units si size` prints: its tables, then the verdict (and why)
+    let mut text = String::new();
+    for t in size_tables(r, UnitSystem::Si, study.package.acceptance.peak_g) {
+        text += &t.to_text();
+        text += "\n";
+    }
+    for l in size_verdict_lines(r, UnitSystem::Si, timing) {
+        text += &l;
+        text += "\n";
+    }
+    d.set_item("text", text)?;
     d.set_item("feasible", r.feasible)?;
     d.set_item("verdict", verdict(r))?;
     d.set_item("zones", zones_cols(r).to_py(py)?)?;
@@ -372,10 +387,7 @@ fn result_to_py<'py>(
     d.set_item("working_drops", r.working_drops)?;
     d.set_item("threads", r.threads)?;
     d.set_item("theta_step", study.theta_step_deg)?;
-    d.set_item(
-        "model",
-        caskdrop::validation::report::model_text(&study.options.model),
-    )?;
+    d.set_item("model", caskdrop::report::model_text(&study.options.model))?;
     // as the CLI: no deck is written when nothing passes
     let text = if r.feasible {
         Some(sized_deck(deck, r, study, call)?)
@@ -453,12 +465,20 @@ pub fn size<'py>(
         screen_step_deg: screen_step,
     };
     let ks = factors_or_default(window_factors);
+    let start = Instant::now();
     let st = study(py, &deck, theta_step, angles, model, friction, paper_spin)?;
-    type Sized = (SizingResult, Option<(Study, StrengthWindow)>);
-    let (r, w) = with_messages(py, progress, |cb| -> Result<Sized, SizingError> {
+    let areas_s = start.elapsed().as_secs_f64();
+    type Sized = (SizingResult, Option<(Study, StrengthWindow)>, String);
+    let (r, w, timing) = with_messages(py, progress, |cb| -> Result<Sized, SizingError> {
         let r = run_sizing(&st, &spec, cb)?;
+        // as the CLI's SIZING line (the window after it is not counted)
+        let total_s = start.elapsed().as_secs_f64();
+        let timing = format!(
+            "{total_s:.1} s in all ({areas_s:.1} s areas and curves once, {} working-set evaluations, {} full-study envelopes, {} rounds) on {} threads",
+            r.evaluations, r.full_envelopes, r.rounds, r.threads
+        );
         if !window {
-            return Ok((r, None));
+            return Ok((r, None, timing));
         }
         cb("strength window at the sized strengths");
         let sized = st.restrength(&with_strengths(&st.package, &r.strengths()))?;
@@ -468,10 +488,11 @@ pub fn size<'py>(
             spec.margins,
             screen_step.max(st.theta_step_deg),
         )?;
-        Ok((r, Some((sized, w))))
+        Ok((r, Some((sized, w)), timing))
     })?
     .map_err(sizing_err)?;
-    result_to_py(py, &deck, &st, &r, w.as_ref().map(|(s, w)| (s, w)), &call)
+    let w = w.as_ref().map(|(s, w)| (s, w));
+    result_to_py(py, &deck, &st, &r, w, &call, &timing)
 }
 
 /// The strength window of this deck (the table `caskdrop report` writes as

@@ -9,10 +9,10 @@ use crate::options::drop_options;
 use caskdrop::design::cases::zone_names;
 use caskdrop::design::monte_carlo::Stats;
 use caskdrop::design::study::ImpactResult;
+use caskdrop::design::{check_step, Envelope, McResult, McSample, Study};
 use caskdrop::report::design::{
     governing_table, monte_carlo_tables, point_verdict, tolerance_table,
 };
-use caskdrop::design::{check_step, Envelope, McResult, McSample, Study};
 use caskdrop::units::UnitSystem;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
