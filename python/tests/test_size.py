@@ -47,14 +47,6 @@ def table_rows(stdout: str, title: str) -> list:
     return rows
 
 
-def strip_header(text: str) -> str:
-    """A sized deck without the header the sizing puts on top (down to its closing '#' line)."""
-    lines = text.splitlines(keepends=True)
-    k = next(i for i, l in enumerate(lines) if l.strip() == "#")
-    assert all(l.startswith("# ") for l in lines[:k]), "the header is a block of comments"
-    return "".join(lines[k + 1:])
-
-
 def summary_counts(stdout: str):
     m = re.search(
         r"^SIZING: (\w+) \(.*?(\d+) working-set evaluations, (\d+) full-study envelopes, "
@@ -116,9 +108,12 @@ def test_a_feasible_sizing_matches_the_cli_and_its_sized_deck(cli, tmp_path, dec
     assert untimed(r.text) == untimed(p.stdout)
     # the sizing passes the acceptance on the full study at the sized strengths
     assert r.peak_g <= r.limit_g and r.after["bottoming"] == 0 and r.after["unfinished"] == 0
-    # the sized deck: the CLI's file and Python's text are the same deck under their headers
-    assert strip_header(r.deck_text) == strip_header(out.read_text())
-    assert "Sized by: caskdrop" in r.deck_text and "(Python) Deck.size(" in r.deck_text
+    # the sized deck: the CLI's file and Python's text are the same, header included, but for
+    # its first line, which names the call
+    mine, theirs = r.deck_text.splitlines(), out.read_text().splitlines()
+    assert mine[1:] == theirs[1:]
+    assert mine[0].startswith("# Sized by: caskdrop ") and "(Python) Deck.size(" in mine[0]
+    assert theirs[0].startswith("# Sized by: caskdrop --units si size ")
     back = caskdrop.load_deck(out)
     assert back.text == out.read_text()
     # the strength window at the answer: k times the sized strengths
