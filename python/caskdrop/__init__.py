@@ -10,6 +10,7 @@ from the library, computed without the GIL; this layer only turns columns into t
     fd = deck.fd(67.5)                                      # DataFrame: "d [m]", "F [N]", ...
     r = deck.drop(15.0, model="planar", friction="none")    # r.history, r.impacts, r.energy
     d = deck.design(theta_step=1.0)                         # d.points, d.passed, d.failures
+    s = deck.size(margin={"g": 0.05})                       # s.verdict, s.zones, s.deck_text
 
 Units are SI and stated in the column names ("t [s]", "force_top [N]", "crush primary [m]"),
 as in the CLI's CSV files; peak decelerations are in g. Tables are pandas DataFrames when pandas

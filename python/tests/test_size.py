@@ -145,10 +145,11 @@ def test_an_infeasible_sizing_says_so_plainly_as_the_cli(cli, tmp_path, deck):
     verdict, evaluations, envelopes, rounds = summary_counts(p.stdout)
     assert p.returncode == 1 and verdict == "INFEASIBLE" and not out.exists()
     # run in a thread: this one ticks meanwhile (the GIL is released during the sizing)
-    box, done = {}, threading.Event()
+    box, done, seen = {}, threading.Event(), []
 
     def run():
-        box["r"] = deck.size(vary=["E", "zone.K"], max_evaluations=4, window=False, **CHEAP_KW)
+        box["r"] = deck.size(vary=["E", "zone.K"], max_evaluations=4, window=False,
+                             progress=seen.append, **CHEAP_KW)
         done.set()
 
     th = threading.Thread(target=run)
@@ -160,6 +161,9 @@ def test_an_infeasible_sizing_says_so_plainly_as_the_cli(cli, tmp_path, deck):
     th.join()
     r = box["r"]
     assert ticks >= 5
+    # the progress messages are the CLI's status lines (without its "size: " prefix)
+    status = [l[len("size: "):] for l in p.stderr.splitlines() if l.startswith("size: ")]
+    assert seen == status and seen[0] == "full study at the deck's strengths"
     assert not r.feasible and r.verdict == "INFEASIBLE" and r.deck_text is None
     assert r.window is None
     with pytest.raises(TypeError, match="no truth value"):
