@@ -11,14 +11,12 @@ use crate::deck::{to_py, PyDeck};
 use crate::errors;
 use crate::options::drop_options;
 use caskdrop::deck::parse_deck;
-use caskdrop::design::problems::short_number;
 use caskdrop::design::{check_step, Study};
-use caskdrop::report::size::{size_tables, size_verdict_lines, window_table};
-use caskdrop::sizing::window::default_factors;
+use caskdrop::report::size::{at, size_tables, size_verdict_lines, window_table};
 use caskdrop::sizing::{
-    size as run_sizing, strength_window as window_of, with_strengths, zone_strengths, BoundList,
-    EnvelopeSummary, GoverningDrop, Margins, Objective, SizingError, SizingResult, SizingSpec,
-    SpecItem, StrengthWindow, TieList, VaryList,
+    default_factors, size as run_sizing, strength_window as window_of, with_strengths,
+    zone_strengths, BoundList, EnvelopeSummary, GoverningDrop, Margins, Objective, SizingError,
+    SizingResult, SizingSpec, SpecItem, StrengthWindow, TieList, VaryList,
 };
 use caskdrop::units::{Shown, UnitSystem, PSI};
 use caskdrop::validation::deck_edit::strengths_deck;
@@ -274,13 +272,6 @@ fn sensitivity_cols(r: &SizingResult) -> Cols {
         s.iter().map(|s| s.crush_ratio_per_pct),
     );
     c
-}
-
-/// "90 deg, crush x1.10, ..." or "-".
-fn at(g: &Option<GoverningDrop>) -> String {
-    g.as_ref().map_or("-".into(), |d| {
-        format!("{} deg, {}", short_number(d.theta_deg), d.case_label)
-    })
 }
 
 /// The verdict in one word: FEASIBLE; DID NOT FINISH when drops of the full study at the answer
