@@ -371,7 +371,8 @@ class Deck:
         threads). The GIL is released while it runs (the built-in deck takes about a minute
         with the defaults).
 
-        Raises :class:`InputError` naming the keyword for a bad declaration."""
+        Raises :class:`InputError` naming the keyword for a bad declaration, and for a replica
+        (a deck at a scale other than 1: size the full-size deck)."""
         call = _call_text("Deck.size", [
             ("vary", vary, None), ("bounds", bounds, None), ("tie", tie, None),
             ("margin", margin, "crush=0%,g=0%"), ("objective", objective, "max-margin"),

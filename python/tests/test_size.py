@@ -217,6 +217,10 @@ def test_the_declaration_is_checked_and_errors_name_the_keyword(deck):
         deck.size(max_evaluations=2, **CHEAP_KW)
     with pytest.raises(caskdrop.InputError, match=r"^screen_step: "):
         deck.size(screen_step=7.0, **CHEAP_KW)
+    with pytest.raises(caskdrop.InputError, match=r"^angles: "):
+        deck.size(theta_step=90.0, angles=[45.5])
+    with pytest.raises(caskdrop.InputError, match=r"replica at scale 0.25"):
+        deck.scaled(0.25).size(**CHEAP_KW)
     with pytest.raises(caskdrop.InputError, match=r"^vary: .*E, K, S"):
         deck.size(vary=["Q"], **CHEAP_KW)
     # the Python forms are written as the library's strings

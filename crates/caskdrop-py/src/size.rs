@@ -1,4 +1,6 @@
-//! `caskdrop._native.Deck.size` and `Deck.strength_window`: the sizing of the zone crush
+//! `caskdrop._native.size(deck, ...)` and `strength_window(deck, ...)` (module functions: pyo3
+//! takes one `#[pymethods]` block per class; the Python layer makes them `Deck.size` and
+//! `Deck.strength_window`): the sizing of the zone crush
 //! strengths (`caskdrop size`, the library's [`caskdrop::sizing::size`]) and the strength window
 //! (the table `caskdrop report` writes as strength_window.csv,
 //! [`caskdrop::sizing::strength_window`]). The declaration arrives as the library's own short
@@ -424,6 +426,13 @@ pub fn size<'py>(
     progress: Option<Py<PyAny>>,
     call: String,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if deck.scale != 1.0 {
+        return Err(errors::input(format!(
+            "size: the deck is a replica at scale {}; size the full-size deck (the sized deck is \
+             written at full size, and a replica's drops do not scale exactly: gravity does not)",
+            deck.scale
+        )));
+    }
     let (lo, hi) = EVALUATIONS_RANGE;
     if !(lo..=hi).contains(&max_evaluations) {
         return Err(errors::input(format!(
