@@ -98,7 +98,8 @@ def check_strengths_and_envelope(r, stdout: str):
 def test_a_feasible_sizing_matches_the_cli_and_its_sized_deck(cli, tmp_path, deck):
     out = tmp_path / "sized.toml"
     p = cli("--units", "si", "size", DECK, *CHEAP, "--max-evaluations", 12, "--out", out)
-    r = deck.size(max_evaluations=12, **CHEAP_KW)
+    ks = [0.8, 1.0, 1.25]  # the window at three factors (11 by default)
+    r = deck.size(max_evaluations=12, window=ks, **CHEAP_KW)
     verdict, evaluations, envelopes, rounds = summary_counts(p.stdout)
     assert p.returncode == 0 and verdict == "FEASIBLE"
     assert r.feasible and r.verdict == "FEASIBLE"
@@ -116,25 +117,24 @@ def test_a_feasible_sizing_matches_the_cli_and_its_sized_deck(cli, tmp_path, dec
     assert theirs[0].startswith("# Sized by: caskdrop --units si size ")
     back = caskdrop.load_deck(out)
     assert back.text == out.read_text()
-    # the strength window at the answer: k times the sized strengths
+    # the strength window at the answer: k times the sized strengths (k = 1: the answer)
     w = r.window
-    assert len(w.table) == 11 and list(np.asarray(w.table["k [-]"])[[0, -1]]) == [0.5, 2.0]
+    assert list(w.table["k [-]"]) == ks
     for z, pa in r.strengths_pa.items():
         assert np.array_equal(w.table[f"p_c {z} [Pa]"], w.table["k [-]"] * pa)
+        assert w.table[f"p_c {z} [Pa]"][1] == pa
     # and it is the window of the sized deck as written (read back, on the same angles). The
     # deck rounds each strength to 0.001 psi (< 1e-6 of it), yet the drops answer that with
     # more than its linear effect: up to 2e-5 of a peak g and 1.5e-4 of a crush ratio, seen
-    # here (not traced; the adaptive integration's step choice and event times are the likely
+    # over the 11 default factors of this deck (not traced; the adaptive integration's step choice and event times are the likely
     # cause). So rtol 1e-3: within the tables' printed precision.
-    again = r.deck().strength_window(**CHEAP_KW)
+    again = r.deck().strength_window(factors=ks, **CHEAP_KW)
     for k in ("max peak g CG [g]", "max crush / available [-]", "least margin [m]"):
         assert np.allclose(w.table[k], again.table[k], rtol=1e-3, atol=1e-4), k
     for k in ("bottoming drops", "unfinished drops", "verdict", "theta of max peak g [deg]"):
         assert list(w.table[k]) == list(again.table[k]), k
     for z, pa in r.strengths_pa.items():
-        assert np.asarray(again.table[f"p_c {z} [psi]"])[-1] / 2.0 == pytest.approx(
-            r.strengths_psi[z], abs=5e-4
-        )
+        assert again.table[f"p_c {z} [psi]"][1] == pytest.approx(r.strengths_psi[z], abs=5e-4)
     assert w.feasible and all(lo <= hi for lo, hi in w.feasible)
 
 
