@@ -126,8 +126,8 @@ def test_a_feasible_sizing_matches_the_cli_and_its_sized_deck(cli, tmp_path, dec
     # and it is the window of the sized deck as written (read back, on the same angles). The
     # deck rounds each strength to 0.001 psi (< 1e-6 of it), yet the drops answer that with
     # more than its linear effect: up to 2e-5 of a peak g and 1.5e-4 of a crush ratio, seen
-    # over the 11 default factors of this deck (not traced; the adaptive integration's step choice and event times are the likely
-    # cause). So rtol 1e-3: within the tables' printed precision.
+    # over the 11 default factors of this deck (not traced; the adaptive integration's step
+    # choice and event times are the likely cause). So rtol 1e-3: within the printed precision.
     again = r.deck().strength_window(factors=ks, **CHEAP_KW)
     for k in ("max peak g CG [g]", "max crush / available [-]", "least margin [m]"):
         assert np.allclose(w.table[k], again.table[k], rtol=1e-3, atol=1e-4), k
