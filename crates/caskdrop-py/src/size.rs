@@ -12,16 +12,14 @@ use crate::cols::Cols;
 use crate::deck::{to_py, PyDeck};
 use crate::errors;
 use crate::options::drop_options;
-use caskdrop::deck::parse_deck;
 use caskdrop::design::{check_step, Study};
-use caskdrop::report::size::{at, size_tables, size_verdict_lines, window_table};
+use caskdrop::report::size::{size_tables, size_verdict_lines, window_table};
 use caskdrop::sizing::{
     default_factors, size as run_sizing, strength_window as window_of, with_strengths,
     zone_strengths, BoundList, EnvelopeSummary, GoverningDrop, Margins, Objective, SizingError,
     SizingResult, SizingSpec, SpecItem, StrengthWindow, TieList, VaryList,
 };
-use caskdrop::units::{Shown, UnitSystem, PSI};
-use caskdrop::validation::deck_edit::strengths_deck;
+use caskdrop::units::{UnitSystem, PSI};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::str::FromStr;
@@ -290,47 +288,14 @@ pub fn verdict(r: &SizingResult) -> &'static str {
 
 /// The sized deck: the deck's text with the sized strengths under a header saying how it was
 /// sized (as `caskdrop size --out` writes it, the header naming this call), parsed back to
-/// check that it carries them.
+/// check that it carries them (the library's [`caskdrop::commands::sized_deck_text`]).
 fn sized_deck(deck: &PyDeck, r: &SizingResult, study: &Study, call: &str) -> PyResult<String> {
-    let a = &r.after;
-    let mut header = vec![
-        format!("Sized by: {call}"),
-        format!("Sized from {}: {}", deck.name, r.objective.describe()),
-        format!(
-            "Full study at the sized strengths: peak g {:.2} g at {} (limit {:.1} g), deepest crush {:.1} % of the available at {}; design verdict {}",
-            a.peak_g,
-            at(&a.peak_g_at),
-            study.package.acceptance.peak_g,
-            100.0 * a.crush_ratio,
-            at(&a.crush_at),
-            if a.pass { "PASS" } else { "FAIL" }
-        ),
-        "Sized values (the rest of the deck is unchanged):".to_string(),
-    ];
-    for z in &r.zones {
-        header.push(format!(
-            "  zone.{} = {} = {} (was {} = {})",
-            z.zone,
-            UnitSystem::Us.show(Shown::Pressure, z.after),
-            UnitSystem::Si.show(Shown::Pressure, z.after),
-            UnitSystem::Us.show(Shown::Pressure, z.before),
-            UnitSystem::Si.show(Shown::Pressure, z.before)
-        ));
-    }
-    let text =
-        strengths_deck(&deck.text, &r.strengths(), &header).map_err(|e| errors::validation(&e))?;
-    let back = parse_deck(&text, &deck.name, deck.base_dir.as_deref())
-        .map_err(|e| errors::compute(format!("internal: the sized deck does not parse: {e}")))?;
-    // the deck as written is at scale 1; the study's package may be a replica
-    let want = with_strengths(&back, &r.strengths());
-    for ((z, got), (_, w)) in zone_strengths(&back).iter().zip(zone_strengths(&want)) {
-        if (got - w).abs() > 1e-6 * w {
-            return Err(errors::compute(format!(
-                "internal: the written deck has zone {z} = {got} Pa, the sizing {w} Pa"
-            )));
-        }
-    }
-    Ok(text)
+    let header = caskdrop::commands::DeckHeader {
+        lines: vec![format!("Sized by: {call}")],
+        dir: deck.base_dir.clone(),
+    };
+    caskdrop::commands::sized_deck_text(&deck.text, &deck.name, study, r, &header)
+        .map_err(|e| errors::compute(e.to_string()))
 }
 
 /// The sizing as Python data.

@@ -778,7 +778,9 @@ pub fn size(spec: &SizeSpec, progress: &(dyn Fn(&str) + Sync)) -> Result<SizeOut
     let result = crate::sizing::size(&study, &sizing, progress)?;
     let total_seconds = start.elapsed().as_secs_f64();
     let deck_text = match &spec.write_deck {
-        Some(h) if result.feasible => Some(sized_text(&deck, &study, &result, h)?),
+        Some(h) if result.feasible => {
+            Some(sized_deck_text(&deck.text, &deck.name, &study, &result, h)?)
+        }
         _ => None,
     };
     Ok(SizeOutput {
@@ -791,10 +793,13 @@ pub fn size(spec: &SizeSpec, progress: &(dyn Fn(&str) + Sync)) -> Result<SizeOut
     })
 }
 
-/// The sized deck: the input's text with the sized strengths under a header naming the result
-/// (SI and US customary), parsed back to check that it carries them.
-fn sized_text(
-    deck: &Deck,
+/// The sized deck: the deck's `text` (named `name`) with the sized strengths of `r` under a
+/// header of `h`'s lines and the result (SI and US customary), parsed back (relative paths from
+/// `h.dir`) to check that it carries them; `study` is the study `r` sized (its package may be
+/// a replica: the deck is written as given, at full size).
+pub fn sized_deck_text(
+    text: &str,
+    name: &str,
     study: &crate::design::Study,
     r: &SizingResult,
     h: &DeckHeader,
@@ -812,11 +817,7 @@ fn sized_text(
         })
     };
     let mut header = h.lines.clone();
-    header.push(format!(
-        "Sized from {}: {}",
-        deck.name,
-        r.objective.describe()
-    ));
+    header.push(format!("Sized from {name}: {}", r.objective.describe()));
     header.push(format!(
         "Full study at the sized strengths: peak g {:.2} g at {} (limit {:.1} g), deepest crush {:.1} % of the available at {}; design verdict {}",
         a.peak_g,
@@ -837,9 +838,10 @@ fn sized_text(
             UnitSystem::Si.show(Shown::Pressure, z.before)
         ));
     }
-    let text = strengths_deck(&deck.text, &r.strengths(), &header)?;
-    let back = parse_deck(&text, &deck.name, h.dir.as_deref())?;
-    let want = with_strengths(&study.package, &r.strengths());
+    let text = strengths_deck(text, &r.strengths(), &header)?;
+    let back = parse_deck(&text, name, h.dir.as_deref())?;
+    // the deck as written is at scale 1; the study's package may be a replica
+    let want = with_strengths(&back, &r.strengths());
     for ((z, got), (_, w)) in zone_strengths(&back).iter().zip(zone_strengths(&want)) {
         if (got - w).abs() > 1e-6 * w {
             return Err(CommandError::Internal(format!(
