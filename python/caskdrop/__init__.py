@@ -692,15 +692,9 @@ class SizingResult(_Result):
         self.strengths_psi: Dict[str, float] = dict(
             zip(names, map(float, self.zones["sized [psi]"]))
         )
-        # the CLI's printed tables and verdict (SI); a run whose drops did not finish is said so
-        # first (the library's verdict line says INFEASIBLE for it)
-        text = raw["text"]
-        if self.verdict == "DID NOT FINISH":
-            text = (
-                f"DID NOT FINISH: {self.after['unfinished']} drops of the full study at the answer "
-                "did not finish; nothing is established\n" + text
-            )
-        self.text = text
+        # the CLI's printed tables and verdict (SI); the library's verdict line says DID NOT
+        # FINISH for a run whose drops did not finish
+        self.text = raw["text"]
 
     @property
     def peak_g(self) -> float:

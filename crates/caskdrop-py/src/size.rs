@@ -277,13 +277,7 @@ fn sensitivity_cols(r: &SizingResult) -> Cols {
 /// The verdict in one word: FEASIBLE; DID NOT FINISH when drops of the full study at the answer
 /// did not finish (nothing is established); INFEASIBLE otherwise.
 pub fn verdict(r: &SizingResult) -> &'static str {
-    if r.feasible {
-        "FEASIBLE"
-    } else if r.after.unfinished > 0 {
-        "DID NOT FINISH"
-    } else {
-        "INFEASIBLE"
-    }
+    caskdrop::report::size::size_verdict(r)
 }
 
 /// The sized deck: the deck's text with the sized strengths under a header saying how it was

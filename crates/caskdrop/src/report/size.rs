@@ -221,11 +221,26 @@ pub fn size_verdict_lines(r: &SizingResult, u: UnitSystem, timing: &str) -> Vec<
             v.push(format!("  bounds reached: {}", stuck.join(", ")));
         }
     }
-    v.push(format!(
-        "SIZING: {} ({timing})",
-        if r.feasible { "FEASIBLE" } else { "INFEASIBLE" }
-    ));
+    if !r.feasible && r.after.unfinished > 0 {
+        v.push(format!(
+            "  {} drops of the full study at the answer did not finish: nothing is established there",
+            r.after.unfinished
+        ));
+    }
+    v.push(format!("SIZING: {} ({timing})", size_verdict(r)));
     v
+}
+
+/// The sizing's verdict in one word: FEASIBLE; DID NOT FINISH when drops of the full study at
+/// the answer did not finish (nothing is established); INFEASIBLE otherwise.
+pub fn size_verdict(r: &SizingResult) -> &'static str {
+    if r.feasible {
+        "FEASIBLE"
+    } else if r.after.unfinished > 0 {
+        "DID NOT FINISH"
+    } else {
+        "INFEASIBLE"
+    }
 }
 
 /// "0.84-1.12, 1.5-1.6" or "none".
