@@ -11,9 +11,9 @@ use caskdrop::accelerogram::{
 };
 use caskdrop::deck::builtin_example;
 use caskdrop::units::{parse_quantity, Quantity, G0};
-use caskdrop::validation::report::{validate_at, Quantity as TableQuantity};
-use caskdrop::validation::runner::AccelAt;
-use caskdrop::validation::tests_file::TestsFile;
+use caskdrop::validation::AccelAt;
+use caskdrop::validation::TestsFile;
+use caskdrop::validation::{validate_at, Quantity as TableQuantity};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;

@@ -5,9 +5,9 @@
 //! Aim: a few seconds each on the 2-core machine.
 
 use caskdrop::dynamics::Model;
-use caskdrop::validation::calibrate::{calibrate, CalibrationSpec};
-use caskdrop::validation::report::validate;
-use caskdrop::validation::tests_file::TestsFile;
+use caskdrop::validation::validate;
+use caskdrop::validation::TestsFile;
+use caskdrop::validation::{calibrate, CalibrationSpec};
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -27,18 +27,18 @@ pub use crate::sizing::{
     BoundList, Margins, Objective, SizingError, SizingResult, SizingSpec, SpecItem, StrengthWindow,
     TieList, VaryList,
 };
-use crate::validation::cross::{default_fit, default_folds};
-use crate::validation::deck_edit::calibrated_deck;
-use crate::validation::report::{similitude_at, validate_at};
-use crate::validation::tests_file::TestsFile;
+use crate::validation::calibrated_deck;
+use crate::validation::TestsFile;
+use crate::validation::{default_fit, default_folds};
+use crate::validation::{similitude_at, validate_at};
 
 // the types the specs and outputs of the validation commands are made of
-pub use crate::validation::calibrate::{CalibrationReport, CalibrationSpec, Weights};
-pub use crate::validation::cross::{CrossReport, Folds};
-pub use crate::validation::params::{ParamName, TieSpec};
-pub use crate::validation::report::{SimilitudeReport, ValidationReport};
-pub use crate::validation::runner::AccelAt;
+pub use crate::validation::AccelAt;
+pub use crate::validation::{CalibrationReport, CalibrationSpec, Weights};
+pub use crate::validation::{CrossReport, Folds};
+pub use crate::validation::{ParamName, TieSpec};
 pub use crate::validation::{Setting, ValidationError};
+pub use crate::validation::{SimilitudeReport, ValidationReport};
 use std::path::PathBuf;
 
 /// Replica scales a command accepts (model / full size): lengths s, masses s^3, inertia s^5.
@@ -618,7 +618,7 @@ pub fn cross_validate(spec: &CrossSpec) -> Result<CrossOutput, CommandError> {
     if calibration.fit.is_empty() {
         calibration.fit = default_fit(&p);
     }
-    let report = crate::validation::cross::cross_validate(&p, &tests, &calibration, &folds)?;
+    let report = crate::validation::cross_validate(&p, &tests, &calibration, &folds)?;
     Ok(CrossOutput {
         source,
         fit: calibration.fit,
@@ -668,7 +668,7 @@ pub struct CalibrateOutput {
 pub fn calibrate(spec: &CalibrateSpec) -> Result<CalibrateOutput, CommandError> {
     let deck = spec.deck.read()?;
     let tests = spec.tests.read()?;
-    let report = crate::validation::calibrate::calibrate(&deck.package, &tests, &spec.calibration)?;
+    let report = crate::validation::calibrate(&deck.package, &tests, &spec.calibration)?;
     let rejected = report.check().err().map(|e| e.to_string());
     let deck_text = match (&spec.write_deck, &rejected) {
         (Some(h), None) => Some(calibrated_text(&deck, &report, h)?),
@@ -884,7 +884,7 @@ pub fn report(run: &ReportRun, progress: &dyn Progress) -> Result<ReportOutput, 
     let design = design(&d, progress)?;
     let validation = TestsFile::builtin()
         .and_then(|tests| {
-            crate::validation::report::validate_with(&design.deck.package, &tests, &d.options)
+            crate::validation::validate_with(&design.deck.package, &tests, &d.options)
         })
         .map_err(|e| e.to_string());
     let window = crate::sizing::strength_window(

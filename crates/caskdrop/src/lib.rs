@@ -70,5 +70,5 @@ pub use package::{End, Package};
 pub use pipeline::{DropError, DropOptions, FrictionSpec};
 pub use table::Table;
 pub use units::{parse_quantity, Quantity, UnitSystem, G0};
-pub use validation::report::ValidationReport;
 pub use validation::ValidationError;
+pub use validation::ValidationReport;

@@ -208,7 +208,7 @@ fn the_preset_gives_the_lockup_strain_unless_the_deck_does() {
 
 #[test]
 fn a_measurement_is_placed_in_the_slapdown_band() {
-    use caskdrop::validation::report::DecelBand;
+    use caskdrop::validation::DecelBand;
     // the band runs from the smaller to the larger of the CG's and the struck end's readings
     let b = DecelBand::new("D1", 20.0, 70.0, 49.0);
     assert_eq!((b.verdict, b.outside_percent), ("inside", 0.0));

@@ -4,11 +4,11 @@
 use caskdrop::deck::{parse_deck, HISTAR100_START_TOML};
 use caskdrop::dynamics::Model;
 use caskdrop::units::PSI;
-use caskdrop::validation::calibrate::{calibrate, CalibrationSpec};
-use caskdrop::validation::deck_edit::calibrated_deck;
-use caskdrop::validation::params::resolve;
-use caskdrop::validation::runner::{plan_cases, Runner};
-use caskdrop::validation::tests_file::{Readings, TestsFile, TABLE1_IDS};
+use caskdrop::validation::calibrated_deck;
+use caskdrop::validation::resolve;
+use caskdrop::validation::{calibrate, CalibrationSpec};
+use caskdrop::validation::{plan_cases, Runner};
+use caskdrop::validation::{Readings, TestsFile, TABLE1_IDS};
 
 /// The truth: E, K, S (psi) and b (s/m).
 const TRUTH: [(&str, f64); 4] = [

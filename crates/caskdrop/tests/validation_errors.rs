@@ -2,12 +2,12 @@
 
 use caskdrop::dynamics::Model;
 use caskdrop::material::PressureLaw;
-use caskdrop::validation::calibrate::{calibrate, CalibrationSpec, Weights};
-use caskdrop::validation::lm::LmOptions;
-use caskdrop::validation::params::resolve;
-use caskdrop::validation::report::validate;
-use caskdrop::validation::tests_file::{Readings, TestsFile, TABLE1_JSON};
+use caskdrop::validation::resolve;
+use caskdrop::validation::validate;
+use caskdrop::validation::LmOptions;
 use caskdrop::validation::ValidationError;
+use caskdrop::validation::{calibrate, CalibrationSpec, Weights};
+use caskdrop::validation::{Readings, TestsFile, TABLE1_JSON};
 
 fn table1() -> serde_json::Value {
     serde_json::from_str(TABLE1_JSON).unwrap()

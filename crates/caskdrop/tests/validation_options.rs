@@ -6,12 +6,12 @@ use caskdrop::dynamics::{Friction, Model};
 use caskdrop::material::PressureLaw;
 use caskdrop::pipeline::DropOptions;
 use caskdrop::units::UnitSystem;
-use caskdrop::validation::calibrate::{calibrate, CalibrationSpec};
-use caskdrop::validation::deck_edit::calibrated_deck;
-use caskdrop::validation::params::resolve;
-use caskdrop::validation::report::{validate_at, Quantity};
-use caskdrop::validation::runner::{plan_cases, AccelAt, Runner};
-use caskdrop::validation::tests_file::{Readings, TestsFile, TABLE1_IDS};
+use caskdrop::validation::calibrated_deck;
+use caskdrop::validation::resolve;
+use caskdrop::validation::{calibrate, CalibrationSpec};
+use caskdrop::validation::{plan_cases, AccelAt, Runner};
+use caskdrop::validation::{validate_at, Quantity};
+use caskdrop::validation::{Readings, TestsFile, TABLE1_IDS};
 
 fn planar() -> DropOptions {
     DropOptions {
@@ -79,7 +79,7 @@ fn paper_spin_strengthens_the_paper_models_secondary_impact() {
     };
     let lit = validate_at(&p, &tests, &paper(false), AccelAt::Cg).unwrap();
     let spin = validate_at(&p, &tests, &paper(true), AccelAt::Cg).unwrap();
-    let d = |r: &caskdrop::validation::report::ValidationReport, id: &str| {
+    let d = |r: &caskdrop::validation::ValidationReport, id: &str| {
         r.cases
             .iter()
             .find(|c| c.id == id)

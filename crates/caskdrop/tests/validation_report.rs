@@ -4,8 +4,8 @@
 use caskdrop::deck::{parse_deck, HISTAR100_START_TOML};
 use caskdrop::dynamics::Model;
 use caskdrop::units::UnitSystem;
-use caskdrop::validation::report::{similitude, validate, Quantity};
-use caskdrop::validation::tests_file::TestsFile;
+use caskdrop::validation::TestsFile;
+use caskdrop::validation::{similitude, validate, Quantity};
 
 fn cell_number(c: &caskdrop::report::table::Cell) -> f64 {
     c.number()

@@ -3,8 +3,8 @@
 
 use crate::table::{num, Cell, Fmt, Table};
 use crate::units::{UnitSystem, INCH, PSI};
-use crate::validation::calibrate::CalibrationReport;
-use crate::validation::report::Quantity;
+use crate::validation::CalibrationReport;
+use crate::validation::Quantity;
 
 /// The note every table with decelerations carries.
 const DECEL_NOTE: &str =

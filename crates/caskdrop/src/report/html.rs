@@ -48,7 +48,7 @@ pub struct ReportInput<'a> {
     pub monte_carlo: Option<&'a McResult>,
     /// the validation against Table 1 (predicted vs measured), when the deck's geometry fits
     /// the tests; None shows how to run `caskdrop validate`
-    pub validation: Option<&'a crate::validation::report::ValidationReport>,
+    pub validation: Option<&'a crate::validation::ValidationReport>,
     /// where the deck came from
     pub source: &'a str,
     /// the command line that made the report

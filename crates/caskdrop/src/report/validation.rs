@@ -3,14 +3,12 @@
 //! readings: the contact force over the weight, z F / (M g).
 
 use super::model_text;
+use crate::deck::significant;
 use crate::table::{f, num, q, Cell, Fmt, Table};
 use crate::units::{Shown, UnitSystem, INCH};
-use crate::validation::cross::CrossReport;
-use crate::validation::deck_edit::significant;
-use crate::validation::report::{
-    CaseResult, DecelBand, Quantity, SimilitudeReport, ValidationReport,
-};
-use crate::validation::runner::AccelAt;
+use crate::validation::AccelAt;
+use crate::validation::CrossReport;
+use crate::validation::{CaseResult, DecelBand, Quantity, SimilitudeReport, ValidationReport};
 
 /// The note every table with decelerations carries.
 const DECEL_NOTE: &str =

@@ -12,13 +12,13 @@
 //! fit then aims at their mean). The 95 % linearised confidence interval of ln p_j is
 //! +-1.96 sqrt(s^2 (J^T J)^-1_jj), s^2 = 2 C / (m - n) for m residuals and n parameters.
 
-use super::deck_edit::significant;
 use super::lm::{inverse, levenberg_marquardt, normal_equations, LmOptions, LmResult};
 use super::params::{parse_tie, resolve, Param, ParamName, Tie, TieSpec};
 use super::report::{Quantity, ValidationReport};
 use super::runner::{plan_cases, AccelAt, PlannedCase, Prediction, Runner};
 use super::tests_file::{TestsFile, TABLE1_IDS};
 use super::{Setting, ValidationError};
+use crate::deck::significant;
 use crate::dynamics::Model;
 use crate::package::Package;
 use crate::pipeline::DropOptions;

@@ -1,28 +1,15 @@
 //! The calibrated deck: fitted parameters written into the deck text by the deck's writer
 //! ([`crate::deck::DeckEdit`], which alone knows where in the text each value lives), under a
-//! comment that names the command that produced it. The writer's helpers are re-exported here
-//! for the callers that name them by this path.
+//! comment that names the command that produced it.
 
 use super::params::{Param, Target};
 use super::ValidationError;
 use crate::deck::{DeckEdit, DeckEditError};
 
-pub use crate::deck::{pressure_text, significant};
-
 impl From<DeckEditError> for ValidationError {
     fn from(e: DeckEditError) -> ValidationError {
         ValidationError::DeckEdit(e.reason)
     }
-}
-
-/// Deck `src` with new zone crush strengths (zone name, Pa) and `header` lines at its top: what
-/// the sizing writes; comments and layout kept ([`crate::deck::strengths_deck`]).
-pub fn strengths_deck(
-    src: &str,
-    strengths: &[(String, f64)],
-    header: &[String],
-) -> Result<String, ValidationError> {
-    Ok(crate::deck::strengths_deck(src, strengths, header)?)
 }
 
 /// The material a material parameter (`MATERIAL.KEY`, canonical as [`super::params::resolve`]

@@ -1,17 +1,22 @@
 //! Validation against drop tests and calibration of deck parameters (paper section 6, Table 1).
 //!
-//! * [`tests_file`]: the measured (and the paper's predicted) results of the quarter-scale 9 m drop
-//!   tests, read from a JSON file such as `data/table1.json` (embedded as [`TABLE1_JSON`]).
-//! * [`runner`]: runs each test on the replica *as tested* (`Package::scaled(s)`, same drop height)
-//!   and scales the results to full size (deceleration x s, crush / s, duration / s).
-//! * [`report`]: Table 1 side by side (caskdrop, the paper, measured, errors) and the similitude
-//!   table (full scale run directly against the scaled-up replica).
-//! * [`params`], [`lm`], [`calibrate`], [`deck_edit`]: least-squares fit of named deck parameters
-//!   to the measurements, and the calibrated deck written back with its comments (by the deck's
-//!   writer, [`crate::deck::DeckEdit`]).
+//! Its files are private; what they offer is re-exported here:
+//! * the tests file ([`TestsFile`]): the measured (and the paper's predicted) results of the
+//!   quarter-scale 9 m drop tests, read from a JSON file such as `data/table1.json` (embedded as
+//!   [`TABLE1_JSON`]);
+//! * the runner ([`Runner`]): runs each test on the replica *as tested* (`Package::scaled(s)`,
+//!   same drop height) and scales the results to full size (deceleration x s, crush / s,
+//!   duration / s);
+//! * the comparison ([`validate`], [`ValidationReport`], [`similitude`]): Table 1 side by side
+//!   (caskdrop, the paper, measured, errors) and the full scale run directly against the
+//!   scaled-up replica; `crate::report::validation` renders them;
+//! * the calibration ([`calibrate`], [`ParamName`], [`cross_validate`]): a bounded
+//!   Levenberg-Marquardt fit (private; its settings [`LmOptions`]) of named deck parameters to
+//!   the measurements, and the calibrated deck written back with its comments
+//!   ([`calibrated_deck`], by the deck's writer, [`crate::deck::DeckEdit`]).
 //!
 //! ```no_run
-//! use caskdrop::validation::{report::validate, tests_file::TestsFile};
+//! use caskdrop::validation::{validate, TestsFile};
 //! let package = caskdrop::deck::builtin_example().unwrap();
 //! let tests = TestsFile::builtin().unwrap();
 //! let model = caskdrop::dynamics::Model::Paper { carry_spin: false };
@@ -20,16 +25,40 @@
 //! println!("{}", table.to_text());
 //! ```
 
-pub mod calibrate;
-pub mod cross;
-pub mod deck_edit;
-pub mod lm;
-pub mod params;
-pub mod report;
-pub mod runner;
-pub mod tests_file;
+mod calibrate;
+mod cross;
+mod deck_edit;
+mod lm;
+mod params;
+mod report;
+mod runner;
+mod tests_file;
 
-pub use tests_file::TABLE1_JSON;
+pub use calibrate::{
+    apply, calibrate, fit_warnings, halton, residuals, sensitivity, start_points,
+    CalibrationReport, CalibrationSpec, FittedParam, LmSummary, ResidualRow, Sensitivity,
+    StartOutcome, Weights, PIN_ELASTICITY,
+};
+pub use cross::{
+    cross_validate, default_fit, default_folds, loo_summary, parse_folds, CrossReport, FoldResult,
+    Folds, LooSummary,
+};
+pub use deck_edit::calibrated_deck;
+/// The solver's settings (the solver itself, a bounded Levenberg-Marquardt, is private).
+pub use lm::LmOptions;
+pub use params::{known_names, parse_tie, resolve, Param, ParamName, Target, Tie, TieSpec};
+pub use report::{
+    mean_abs_error, percent_error, similitude, similitude_at, similitude_with, summarize, validate,
+    validate_at, validate_with, CaseResult, DecelBand, ErrorSummary, Quantity, SimilitudeReport,
+    SimilitudeRow, ValidationReport,
+};
+pub use runner::{
+    plan_cases, scale_up, AccelAt, PlannedCase, Prediction, Runner, CGOC_ANGLE_TOLERANCE_DEG,
+};
+pub use tests_file::{
+    CaseKind, Quantities, Readings, TestCase, TestsFile, DEFAULT_TEST_SCALE, TABLE1_IDS,
+    TABLE1_JSON, TABLE1_NAME,
+};
 
 use crate::crush::CrushError;
 use serde::Serialize;
