@@ -518,3 +518,35 @@ fn only_the_deck_module_reads_or_writes_the_deck_text() {
     let edit = code(&std::fs::read_to_string(deck.join("edit.rs")).expect("deck/edit.rs"));
     assert!(edit.contains("toml_edit::") && edit.contains("\"crush_strength\""));
 }
+
+#[test]
+fn the_stages_keep_their_files_private() {
+    // every stage folder's mod.rs declares its files private (`mod x;`) and re-exports what it
+    // offers; report/ is the renderers' namespace (one public module per command's output)
+    let mut found = Vec::new();
+    let mut stages = 0;
+    for e in std::fs::read_dir(src_dir()).expect("read src") {
+        let dir = e.expect("dir entry").path();
+        let name = dir
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("")
+            .to_string();
+        if !dir.is_dir() || name == "report" {
+            continue;
+        }
+        stages += 1;
+        let text = std::fs::read_to_string(dir.join("mod.rs")).expect("mod.rs");
+        for line in code(&text).lines() {
+            if line.trim_start().starts_with("pub mod ") {
+                found.push(format!("{name}/mod.rs: {}", line.trim()));
+            }
+        }
+    }
+    assert!(stages >= 8, "only {stages} stage folders found");
+    assert!(
+        found.is_empty(),
+        "stage files made public (re-export their items instead):\n{}",
+        found.join("\n")
+    );
+}
