@@ -9,7 +9,7 @@ use anyhow::Result;
 use caskdrop::commands::{
     self, AccelOutput, AccelSpec, AnalysisOptions, CommandError, FilterSpec, ImportOptions,
 };
-use caskdrop::report::accel::{accel_svg, accel_text};
+use caskdrop::report::accel::{accel_json, accel_svg, accel_text};
 use caskdrop::report::table::{sha256_hex, utc_now};
 use caskdrop::UnitSystem;
 
@@ -104,11 +104,7 @@ pub fn run(args: &AccelArgs, u: UnitSystem) -> Result<Outcome> {
     let AccelOutput { report, filtered } =
         commands::accel(&args.record.spec()).map_err(with_unit_flags)?;
     if let Some(o) = &args.json {
-        let doc = serde_json::json!({
-            "metadata": record_metadata(&args.record.file, u),
-            "units": "SI: accelerations m/s^2, times s, lengths m, velocities m/s",
-            "report": report,
-        });
+        let doc = accel_json(&report, record_metadata(&args.record.file, u));
         o.write(serde_json::to_string_pretty(&doc)?.as_bytes())?;
     }
     if let Some(o) = &args.svg {

@@ -9,7 +9,7 @@ use crate::output::{self, status, FileOut, Plan};
 use crate::Outcome;
 use anyhow::Result;
 use caskdrop::commands::{self, CompareSpec, DeckSource};
-use caskdrop::report::compare::{compare_output_table, compare_svg};
+use caskdrop::report::compare::{compare_json, compare_output_table, compare_svg};
 use caskdrop::report::model_text;
 use caskdrop::{DropOptions, UnitSystem};
 
@@ -65,13 +65,12 @@ pub fn run(args: &CompareArgs, u: UnitSystem) -> Result<Outcome> {
         let mut meta = crate::metadata(args.deck.as_deref(), &model_text(&out.model), u)?;
         meta.command = crate::command_line();
         o.write(
-            serde_json::to_string_pretty(&serde_json::json!({
-                "metadata": meta,
-                "record": crate::accel::record_metadata(&args.record.file, u),
-                "units": "SI: accelerations m/s^2 (histories in g), times s, lengths m, velocities m/s",
-                "comparison": out.comparison,
-                "table": t.to_json_with(None),
-            }))?
+            serde_json::to_string_pretty(&compare_json(
+                &out,
+                u,
+                &meta,
+                crate::accel::record_metadata(&args.record.file, u),
+            ))?
             .as_bytes(),
         )?;
     }

@@ -7,7 +7,9 @@
 
 use anyhow::Result;
 use caskdrop::commands::{self, CheckSpec, DeckSource, DropSpec, FdSpec};
-use caskdrop::report::drop::{accelerogram_csv, drop_table, history_csv, ACCELEROGRAM_RATE_HZ};
+use caskdrop::report::drop::{
+    accelerogram_csv, drop_json, drop_table, history_csv, ACCELEROGRAM_RATE_HZ,
+};
 use caskdrop::report::fd::{check_tables, fd_table};
 use caskdrop::report::table::Metadata;
 use caskdrop::{DropOptions, End, Friction, FrictionSpec, Model, UnitSystem};
@@ -368,20 +370,8 @@ fn run(cli: Cli) -> Result<Outcome> {
                 dir.write("summary.csv", t.to_csv_with(Some(&meta)).as_bytes())?;
                 dir.write(
                     "summary.json",
-                    serde_json::to_string_pretty(&serde_json::json!({
-                        "metadata": meta,
-                        "units": "SI: lengths m, times s, velocities m/s, forces N, energies J, angles rad; decelerations g (contact force over weight)",
-                        "theta_deg": theta,
-                        "scale": p.scale,
-                        "model": m,
-                        "outcome": r.outcome,
-                        "impacts": r.impacts,
-                        "energy": r.energy,
-                        "events": r.events,
-                        "warnings": r.warnings,
-                        "table": t.to_json_with(None),
-                    }))?
-                    .as_bytes(),
+                    serde_json::to_string_pretty(&drop_json(p, theta, &m, r, &t, &meta))?
+                        .as_bytes(),
                 )?;
                 dir.commit()?;
             }

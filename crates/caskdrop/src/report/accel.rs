@@ -225,3 +225,13 @@ pub fn accel_svg(
     }
     plot.to_svg()
 }
+
+/// The JSON of a record's analysis: the record's metadata `meta` (the caller's: the record file
+/// and its hash), the units (SI) and the report.
+pub fn accel_json(r: &AccelReport, meta: serde_json::Value) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "SI: accelerations m/s^2, times s, lengths m, velocities m/s",
+        "report": r,
+    })
+}

@@ -117,3 +117,20 @@ pub fn compare_output_table(o: &CompareOutput, u: UnitSystem) -> Table {
     }
     t
 }
+
+/// The JSON of a comparison of a record with the prediction: the run's metadata, the record's
+/// (`record`), the units (SI), the comparison and its table in unit system `u`.
+pub fn compare_json(
+    o: &CompareOutput,
+    u: UnitSystem,
+    meta: &crate::table::Metadata,
+    record: serde_json::Value,
+) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "record": record,
+        "units": "SI: accelerations m/s^2 (histories in g), times s, lengths m, velocities m/s",
+        "comparison": o.comparison,
+        "table": compare_output_table(o, u).to_json_with(None),
+    })
+}

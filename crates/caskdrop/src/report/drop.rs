@@ -276,3 +276,29 @@ pub fn accelerogram_csv(p: &Package, r: &Response, rate_hz: f64) -> String {
     }
     out
 }
+
+/// `summary.json` of a drop: the run's metadata, the units (SI), the angle, scale and model, the
+/// outcome, every impact, the energy balance, the events, the warnings and the summary table
+/// `t` ([`drop_table`]).
+pub fn drop_json(
+    p: &Package,
+    theta_deg: f64,
+    model: &crate::dynamics::Model,
+    r: &Response,
+    t: &Table,
+    meta: &crate::table::Metadata,
+) -> serde_json::Value {
+    serde_json::json!({
+        "metadata": meta,
+        "units": "SI: lengths m, times s, velocities m/s, forces N, energies J, angles rad; decelerations g (contact force over weight)",
+        "theta_deg": theta_deg,
+        "scale": p.scale,
+        "model": model,
+        "outcome": r.outcome,
+        "impacts": r.impacts,
+        "energy": r.energy,
+        "events": r.events,
+        "warnings": r.warnings,
+        "table": t.to_json_with(None),
+    })
+}
