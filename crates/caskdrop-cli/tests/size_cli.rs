@@ -5,6 +5,9 @@
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
+#[path = "../../caskdrop/tests/support/mod.rs"]
+mod support;
+use support::TestDeck;
 
 const BIN: &str = env!("CARGO_BIN_EXE_caskdrop");
 
@@ -28,43 +31,20 @@ fn tmp(name: &str) -> PathBuf {
 
 /// An end pad of thickness `thick` m at 10 MPa (see crates/caskdrop/tests/sizing.rs), limit 100 g.
 fn pad(dir: &std::path::Path, thick: f64) -> PathBuf {
-    let deck = format!(
-        r#"# an end pad
-[package]
-name = "end pads"
-mass = "10000 kg"
-cg = "0 m"
-inertia = "15000 kg m^2"
-drop_height = "9 m"
-[acceptance]
-peak_g = "100 g"
-[overpack]
-profile = [["-2 m", "0.4 m"], ["2 m", "0.4 m"]]
-[materials.plastic]
-elastic_strain = 1e-6
-lockup_strain = 0.99
-lockup_stiffness = 1.0
-transverse_ratio = 1.0
-dynamic = {{ constant = 1.0 }}
-[limiters.top]
-mass = "200 kg"
-unloading_stiffness = "1e10 N/m"
-envelope = [["2 m", "0.45 m"], ["{end} m", "0.45 m"]]
-[[limiters.top.zones]]
-name = "P"
-material = "plastic"
-cells = "cross-core"
-crush_strength = "10 MPa"   # the pad's honeycomb
-rest = true
-[limiters.bottom]
-same_as = "top"
-[design]
-crush_factors = [1.0]
-weight_factors = [1.0]
-temperatures = ["21 C"]
-ambient = "21 C"
-"#,
-        end = 2.0 + thick
+    let d = TestDeck {
+        extra: support::ONE_CASE.into(),
+        ..TestDeck::end_pad(
+            "2 m",
+            &format!("{} m", 2.0 + thick),
+            "0.45 m",
+            "10 MPa",
+            100.0,
+        )
+    };
+    // comments at the top and on the strength's line, which the sized deck must keep
+    let deck = format!("# an end pad\n{}", d.text()).replace(
+        "crush_strength = \"10 MPa\"",
+        "crush_strength = \"10 MPa\"   # the pad's honeycomb",
     );
     let p = dir.join("pad.toml");
     std::fs::write(&p, deck).unwrap();

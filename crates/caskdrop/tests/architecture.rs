@@ -74,45 +74,7 @@ fn strip_comment(line: &str) -> &str {
 /// The top-level modules a piece of code names by `crate::NAME` (also inside
 /// `use crate::{a::x, b}` groups).
 fn used_modules(code: &str) -> BTreeSet<String> {
-    let ident = |s: &str| -> String {
-        s.chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_')
-            .collect()
-    };
-    let mut out = BTreeSet::new();
-    for (i, _) in code.match_indices("crate::") {
-        // not `caskdrop_crate::` or the like
-        if code[..i]
-            .chars()
-            .next_back()
-            .is_some_and(|c| c.is_alphanumeric() || c == '_')
-        {
-            continue;
-        }
-        let rest = code[i + "crate::".len()..].trim_start();
-        if let Some(group) = rest.strip_prefix('{') {
-            // the names at depth 0 of the group
-            let mut depth = 0usize;
-            let mut start = true;
-            for (k, c) in group.char_indices() {
-                match c {
-                    '{' => depth += 1,
-                    '}' if depth == 0 => break,
-                    '}' => depth -= 1,
-                    ',' if depth == 0 => start = true,
-                    c if start && !c.is_whitespace() => {
-                        out.insert(ident(&group[k..]));
-                        start = false;
-                    }
-                    _ => {}
-                }
-            }
-        } else {
-            out.insert(ident(rest));
-        }
-    }
-    out.retain(|m| !m.is_empty());
-    out
+    names_after(code, "crate::")
 }
 
 /// For each file of a top-level module, the other top-level modules it uses.

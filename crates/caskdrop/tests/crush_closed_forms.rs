@@ -7,49 +7,18 @@ use caskdrop::geometry::{interpenetration, Orientation, Resolution, SolidOfRevol
 use caskdrop::package::{End, Package};
 use caskdrop::units::INCH;
 use std::f64::consts::PI;
+mod support;
+use support::TestDeck;
 
 /// A deck in SI with one cross-core zone, a perfectly plastic law (plateau from eps = 1e-6 to
-/// 0.99) and the given envelope and backbone profiles (metres).
-fn deck(envelope: &str, backbone: &str, zones: &str) -> Package {
-    let src = format!(
-        r#"
-[package]
-name = "test"
-mass = "10000 kg"
-cg = "0 m"
-inertia = "50000 kg m^2"
-drop_height = "9 m"
-[acceptance]
-peak_g = "60 g"
-[overpack]
-profile = [["-2 m", "0.4 m"], ["2 m", "0.4 m"]]
-[materials.plastic]
-elastic_strain = 1e-6
-lockup_strain = 0.99
-lockup_stiffness = 1.0
-transverse_ratio = 1.0
-dynamic = {{ constant = 1.0 }}
-[limiters.top]
-mass = "500 kg"
-unloading_stiffness = "1e9 N/m"
-envelope = {envelope}
-backbone = {backbone}
-{zones}
-[limiters.bottom]
-same_as = "top"
-"#
-    );
-    parse_deck(&src, "test.toml", None).expect("test deck is valid")
+/// 0.99) and the given envelope and backbone profiles (metres) ([`support::TestDeck`]).
+fn deck(envelope: &str, backbone: &str) -> Package {
+    let d = TestDeck {
+        backbone: Some(backbone.to_string()),
+        ..TestDeck::plastic(envelope)
+    };
+    parse_deck(&d.text(), "test.toml", None).expect("test deck is valid")
 }
-
-const ONE_ZONE: &str = r#"
-[[limiters.top.zones]]
-name = "H"
-material = "plastic"
-cells = "cross-core"
-crush_strength = "1 MPa"
-rest = true
-"#;
 
 fn curve(p: &Package, theta_deg: f64) -> CrushCurve {
     CrushCurve::compute(
@@ -67,7 +36,6 @@ fn end_drop_on_a_flat_disk_has_constant_area() {
     let p = deck(
         r#"[["1.5 m", "1 m"], ["3 m", "1 m"]]"#,
         r#"[[["2 m", "0.5 m"], ["2.5 m", "0.5 m"]]]"#,
-        ONE_ZONE,
     );
     let g = &p.limiters[0].geometry;
     let o = Orientation::new(PI / 2.0);
@@ -95,7 +63,6 @@ fn side_drop_area_is_the_cylinder_chord_formula() {
     let p = deck(
         r#"[["1.5 m", "1 m"], ["3 m", "1 m"]]"#,
         r#"[[["1.4 m", "0.3 m"], ["2.5 m", "0.3 m"]]]"#,
-        ONE_ZONE,
     );
     let g = &p.limiters[0].geometry;
     let ip = interpenetration(
@@ -149,7 +116,6 @@ fn oblique_cylinder_matches_a_brute_force_3d_estimate() {
     let p = deck(
         r#"[["1.5 m", "1 m"], ["3 m", "1 m"]]"#,
         r#"[[["1.4 m", "0.3 m"], ["2.5 m", "0.3 m"]]]"#,
-        ONE_ZONE,
     );
     let g = &p.limiters[0].geometry;
     for theta_deg in [20.0f64, 45.0, 70.0] {
@@ -182,7 +148,6 @@ fn inequality_test_worked_by_hand() {
     let p = deck(
         r#"[["1.0 m", "1 m"], ["2.3 m", "1 m"], ["3.0 m", "0.3 m"]]"#,
         r#"[[["1.8 m", "0.8 m"], ["2.0 m", "0.8 m"]]]"#,
-        ONE_ZONE,
     );
     let c = curve(&p, 90.0);
     assert_relative_eq!(c.available, 1.0, max_relative = 1e-12);
@@ -228,7 +193,6 @@ fn constant_force_crush_energy_is_force_times_crush() {
     let p = deck(
         r#"[["1.5 m", "1 m"], ["3 m", "1 m"]]"#,
         r#"[[["2 m", "0.5 m"], ["2.5 m", "0.5 m"]]]"#,
-        ONE_ZONE,
     );
     let c = curve(&p, 90.0);
     let f = 1e6 * PI * 0.25;

@@ -10,44 +10,15 @@ use caskdrop::dynamics::LimiterModel;
 use caskdrop::package::{End, Package};
 use caskdrop::pipeline::{run_drop, DropOptions, PackageAreas};
 use std::f64::consts::PI;
+mod support;
+use support::TestDeck;
 
 /// Overpack r 0.4 m over x in [-2, 2] m; on each end face a pad of radius `pad_r` from s =
 /// `start` to 2.2 m (0.2 m thick when it starts at 2 m), one cross-core zone, perfectly plastic
 /// at `strength`, no backbone.
 fn pad_deck(start: &str, pad_r: &str, strength: &str) -> Result<Package, String> {
-    let src = format!(
-        r#"
-[package]
-name = "end pads"
-mass = "10000 kg"
-cg = "0 m"
-inertia = "15000 kg m^2"
-drop_height = "9 m"
-[acceptance]
-peak_g = "300 g"
-[overpack]
-profile = [["-2 m", "0.4 m"], ["2 m", "0.4 m"]]
-[materials.plastic]
-elastic_strain = 1e-6
-lockup_strain = 0.99
-lockup_stiffness = 1.0
-transverse_ratio = 1.0
-dynamic = {{ constant = 1.0 }}
-[limiters.top]
-mass = "200 kg"
-unloading_stiffness = "1e10 N/m"
-envelope = [["{start}", "{pad_r}"], ["2.2 m", "{pad_r}"]]
-[[limiters.top.zones]]
-name = "P"
-material = "plastic"
-cells = "cross-core"
-crush_strength = "{strength}"
-rest = true
-[limiters.bottom]
-same_as = "top"
-"#
-    );
-    parse_deck(&src, "pads.toml", None).map_err(|e| e.to_string())
+    let d = TestDeck::end_pad(start, "2.2 m", pad_r, strength, 300.0);
+    parse_deck(&d.text(), "pads.toml", None).map_err(|e| e.to_string())
 }
 
 #[test]

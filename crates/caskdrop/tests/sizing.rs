@@ -8,10 +8,12 @@ use caskdrop::deck::strengths_deck;
 use caskdrop::deck::{load_deck, load_design, parse_deck, parse_design};
 use caskdrop::design::Study;
 use caskdrop::pipeline::DropOptions;
+mod support;
 use caskdrop::sizing::{
     size, zone_strengths, Constraint, EnvelopeSummary, Objective, SizingError, SizingSpec, SpecItem,
 };
 use std::f64::consts::PI;
+use support::TestDeck;
 
 const G0: f64 = 9.80665;
 const M: f64 = 10000.0;
@@ -20,44 +22,17 @@ const M: f64 = 10000.0;
 /// `thick` (m), one cross-core zone P, perfectly plastic (lock-up at 99 % strain), constant
 /// dynamic factor 1, strength `strength`; the g limit `limit` g; one tolerance case.
 fn pad_text(thick: f64, strength: &str, limit: f64) -> String {
-    format!(
-        r#"
-[package]
-name = "end pads"
-mass = "10000 kg"
-cg = "0 m"
-inertia = "15000 kg m^2"
-drop_height = "9 m"
-[acceptance]
-peak_g = "{limit} g"
-[overpack]
-profile = [["-2 m", "0.4 m"], ["2 m", "0.4 m"]]
-[materials.plastic]
-elastic_strain = 1e-6
-lockup_strain = 0.99
-lockup_stiffness = 1.0
-transverse_ratio = 1.0
-dynamic = {{ constant = 1.0 }}
-[limiters.top]
-mass = "200 kg"
-unloading_stiffness = "1e10 N/m"
-envelope = [["2 m", "0.45 m"], ["{end} m", "0.45 m"]]
-[[limiters.top.zones]]
-name = "P"
-material = "plastic"
-cells = "cross-core"
-crush_strength = "{strength}"   # the pad's honeycomb
-rest = true
-[limiters.bottom]
-same_as = "top"
-[design]
-crush_factors = [1.0]
-weight_factors = [1.0]
-temperatures = ["21 C"]
-ambient = "21 C"
-"#,
-        end = 2.0 + thick
-    )
+    TestDeck {
+        extra: support::ONE_CASE.into(),
+        ..TestDeck::end_pad(
+            "2 m",
+            &format!("{} m", 2.0 + thick),
+            "0.45 m",
+            strength,
+            limit,
+        )
+    }
+    .text()
 }
 
 /// The study of a pad deck at the end drop only.

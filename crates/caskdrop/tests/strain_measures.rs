@@ -5,47 +5,25 @@
 use caskdrop::crush::{CrushCurve, CrushSettings, StrainMeasure};
 use caskdrop::deck::parse_deck;
 use caskdrop::package::Package;
+mod support;
+use support::TestDeck;
 
 /// A deck in SI: a cylindrical envelope r 1 m from s 1.5 m to 3 m, a backbone disk of radius
 /// `backbone_r` from s 2 m to 2.5 m (0.5 m of honeycomb under it at the end face), one
 /// cross-core zone with the analytic law (eps_e 0.02, eps_L 0.6, k 20).
 fn deck_with(strain: &str, backbone_r: &str) -> Package {
-    let src = format!(
-        r#"
-[package]
-name = "test"
-mass = "10000 kg"
-cg = "0 m"
-inertia = "50000 kg m^2"
-drop_height = "9 m"
-[acceptance]
-peak_g = "60 g"
-[overpack]
-profile = [["-2 m", "0.4 m"], ["2 m", "0.4 m"]]
-[materials.hc]
-elastic_strain = 0.02
-lockup_strain = 0.6
-lockup_stiffness = 20.0
-transverse_ratio = 1.0
-dynamic = {{ constant = 1.0 }}
-[crush]
-strain = "{strain}"
-[limiters.top]
-mass = "500 kg"
-unloading_stiffness = "1e9 N/m"
-envelope = [["1.5 m", "1 m"], ["3 m", "1 m"]]
-backbone = [[["2 m", "{backbone_r}"], ["2.5 m", "{backbone_r}"]]]
-[[limiters.top.zones]]
-name = "H"
-material = "hc"
-cells = "cross-core"
-crush_strength = "1 MPa"
-rest = true
-[limiters.bottom]
-same_as = "top"
-"#
-    );
-    parse_deck(&src, "test.toml", None).expect("test deck is valid")
+    let d = TestDeck {
+        material: (
+            "hc",
+            "elastic_strain = 0.02\nlockup_strain = 0.6\nlockup_stiffness = 20.0\ntransverse_ratio = 1.0\ndynamic = { constant = 1.0 }".into(),
+        ),
+        backbone: Some(format!(
+            "[[[\"2 m\", \"{backbone_r}\"], [\"2.5 m\", \"{backbone_r}\"]]]"
+        )),
+        extra: format!("[crush]\nstrain = \"{strain}\""),
+        ..TestDeck::plastic(r#"[["1.5 m", "1 m"], ["3 m", "1 m"]]"#)
+    };
+    parse_deck(&d.text(), "test.toml", None).expect("test deck is valid")
 }
 
 /// The backbone as wide as the envelope: every column of the end face has 0.5 m of honeycomb.
