@@ -6,7 +6,7 @@ use super::cases::{apply_case, nominal_case, tolerance_cases, ToleranceCase};
 use super::problems::{group_problems, ProblemGroup};
 use super::spec::DesignSpec;
 use super::DesignError;
-use crate::dynamics::{ImpactKind, ImpactSummary, Limiter, Response, ResponseKind};
+use crate::dynamics::{ImpactKind, ImpactSummary, Limiter, Response, ResponseKind, Warning};
 use crate::package::{End, Package};
 use crate::pipeline::{
     run_with_tables, single_impact_angle, DropError, DropOptions, PackageAreas, PackageTables,
@@ -218,6 +218,10 @@ pub struct DesignPoint {
     pub min_margin: f64,
     /// a limiter bottomed out
     pub bottoming: bool,
+    /// that bottoming came after the limiter forgot a crushed face (the model keeps one per
+    /// limiter, [`crate::dynamics::Warning::BottomingAfterForgottenFace`]): it is the model's and
+    /// not confirmed; still counted as bottoming (a fail), and said so
+    pub bottoming_unconfirmed: bool,
     /// the drop could not be computed, or did not finish (counted as not passing, never
     /// skipped)
     pub error: Option<String>,
@@ -309,6 +313,11 @@ impl DesignPoint {
             crush_ratio,
             min_margin,
             bottoming,
+            bottoming_unconfirmed: bottoming
+                && r
+                    .warnings
+                    .iter()
+                    .any(|w| matches!(w, Warning::BottomingAfterForgottenFace { .. })),
             error: if finished {
                 None
             } else {
@@ -332,6 +341,7 @@ impl DesignPoint {
             crush_ratio: f64::NAN,
             min_margin: f64::NAN,
             bottoming: false,
+            bottoming_unconfirmed: false,
             error: Some(error),
             finished: false,
             pass: false,

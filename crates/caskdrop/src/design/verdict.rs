@@ -159,13 +159,21 @@ pub fn design_verdict(
             Status::Fail
         },
         detail: match (bottoms.first(), least) {
-            (Some(g), _) => format!(
-                "BOTTOMS OUT at {} of {n} drops (theta {} deg, {} of {} cases)",
-                g.points.len(),
-                g.angle_ranges,
-                g.cases.len(),
-                s.cases.len()
-            ),
+            (Some(g), _) => {
+                let unconfirmed = e.points.iter().filter(|p| p.bottoming_unconfirmed).count();
+                format!(
+                    "BOTTOMS OUT at {} of {n} drops (theta {} deg, {} of {} cases){}",
+                    g.points.len(),
+                    g.angle_ranges,
+                    g.cases.len(),
+                    s.cases.len(),
+                    if unconfirmed > 0 {
+                        format!("; {unconfirmed} of them after the limiter forgot a crushed face (the model keeps one per limiter): the model's, not confirmed, still counted")
+                    } else {
+                        String::new()
+                    }
+                )
+            }
             (None, Some((i, v))) => {
                 format!(
                     "least crush margin {} at {}",

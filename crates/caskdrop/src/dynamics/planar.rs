@@ -424,6 +424,9 @@ struct Run<'a> {
     struck: [bool; 2],
     events: Vec<EventRecord>,
     warnings: Vec<Warning>,
+    /// the last crushed face each limiter lost to a fresh crush on material the model takes as
+    /// virgin: (time s, the crush it kept, m); the model keeps one face per limiter
+    forgotten: [Option<(f64, f64)>; 2],
     /// plastic accounting: elastic energy carried into crushing phases, recoverable energy
     /// left at turns (J)
     carried_in: f64,
@@ -843,7 +846,11 @@ impl<'a> Run<'a> {
             }
             Ev::Reload(i) | Ev::Virgin(i) => {
                 if matches!(ev, Ev::Virgin(_)) {
-                    // virgin material: the crush starts anew where it touches
+                    // virgin material: the crush starts anew where it touches, and the crushed
+                    // face it had is forgotten (one face per limiter)
+                    if self.lc[i].face.is_some() && y[10 + i] > 0.0 {
+                        self.forgotten[i] = Some((t, y[10 + i]));
+                    }
                     y[10 + i] = 0.0;
                 }
                 self.start_crushing(i, y, e);
@@ -882,6 +889,19 @@ impl<'a> Run<'a> {
             }
             Ev::Bottom(i) => {
                 self.lc[i].bottomed = true;
+                // a limiter resting on its face since its last impact ended bottoms out in an
+                // impact of its own, so that the bottoming is reported where it happens
+                if self.open[i].is_none() {
+                    self.open_impact(i, t, y, e);
+                    self.track(e);
+                }
+                if let Some((at, crush)) = self.forgotten[i] {
+                    self.warnings.push(Warning::BottomingAfterForgottenFace {
+                        limiter: Self::label(i),
+                        forgotten_at: at,
+                        forgotten_crush: crush,
+                    });
+                }
                 if let Some(o) = self.open[i] {
                     self.impacts[o].summary.bottoming = Some(Bottoming {
                         time: t,
@@ -1035,6 +1055,7 @@ pub fn planar_drop(
         struck: [false; 2],
         events: Vec::new(),
         warnings: Vec::new(),
+        forgotten: [None; 2],
         carried_in: 0.0,
         left_at_turns: 0.0,
         impulse_loss: 0.0,

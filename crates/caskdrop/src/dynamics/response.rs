@@ -291,6 +291,19 @@ pub enum Warning {
         /// rebound over contact velocity
         restitution: f64,
     },
+    /// the limiter bottomed out after it had lost a crushed face: a fresh crush began on
+    /// material the model takes as virgin (rocking past the end face, for one), and the model,
+    /// which keeps one crushed face per limiter, forgot the earlier one. That face may have
+    /// carried the load, so this bottoming is the model's and is not confirmed (docs/method.md,
+    /// "Memory of the crushed shape")
+    BottomingAfterForgottenFace {
+        /// which limiter
+        limiter: Limiter,
+        /// when the face was forgotten (s from first contact)
+        forgotten_at: f64,
+        /// the crush that face kept (m)
+        forgotten_crush: f64,
+    },
 }
 
 /// Restitution above which a rebound is flagged (honeycomb returns little energy).

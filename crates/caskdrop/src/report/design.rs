@@ -346,6 +346,10 @@ pub fn problems_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
                     Cause::DidNotFinish | Cause::DropFailed => {
                         p.error.clone().map_or(Cell::Empty, Cell::Text)
                     }
+                    Cause::Bottoming if p.bottoming_unconfirmed => Cell::Text(
+                        "not confirmed: after the limiter forgot a crushed face (the model keeps one per limiter)"
+                            .into(),
+                    ),
                     _ => Cell::Empty,
                 },
             ]);

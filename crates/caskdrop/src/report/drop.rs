@@ -141,6 +141,15 @@ pub fn drop_table(p: &Package, theta_deg: f64, r: &Response, u: UnitSystem, what
                 "warning: {limiter:?} limiter rebounds with restitution {restitution:.3} (above {}): honeycomb gives back little; check the unloading stiffness",
                 crate::dynamics::RESTITUTION_WARNING
             ),
+            Warning::BottomingAfterForgottenFace {
+                limiter,
+                forgotten_at,
+                forgotten_crush,
+            } => format!(
+                "warning: {limiter:?} limiter: this bottoming is the model's, NOT CONFIRMED: at {:.1} ms a fresh crush began on material the model takes as virgin and the crushed face it kept ({} deep) was forgotten (the model keeps one crushed face per limiter, docs/method.md); that face may have carried the load",
+                forgotten_at * 1e3,
+                u.show(Shown::Length, *forgotten_crush)
+            ),
         });
     }
     let e = &r.energy;
