@@ -112,3 +112,42 @@ fn paper_spin_closes_its_energy_on_the_real_curves() {
         );
     }
 }
+
+#[test]
+fn rocking_past_the_end_face_lands_on_the_other_corner_instead_of_bottoming() {
+    // The built-in deck dropped near the end (74, 81, 86 deg) crushes one corner of the end
+    // face, rebounds and rocks past vertical onto the other corner. That corner is outside the
+    // crushed face's chord, so it is virgin material and must be struck (an impact that
+    // crushes it); it was taken as cut by the face's (infinite) plane, so nothing touched
+    // until the overpack reached the target: a false bottoming. Every such run now comes to
+    // rest, with its energy balance closed, and with no impact bottoming.
+    use caskdrop::dynamics::Outcome;
+    let p = builtin_example().unwrap();
+    let o = DropOptions::default();
+    let areas = PackageAreas::build(
+        &p,
+        -90f64.to_radians(),
+        90f64.to_radians(),
+        1f64.to_radians(),
+        o.settings,
+    )
+    .unwrap();
+    let tables = areas.tables(&p).unwrap();
+    for theta in [74.0, 81.0, 86.0] {
+        let r = run_with_tables(&p, f64::to_radians(theta), &tables, &o).unwrap();
+        assert_eq!(r.outcome, Outcome::Rest, "{theta} deg: {:?}", r.outcome);
+        assert!(
+            r.impacts.iter().all(|i| i.bottoming.is_none()),
+            "{theta} deg bottoms out"
+        );
+        assert!(
+            r.impacts.len() >= 2,
+            "{theta} deg: the rocking impacts are found"
+        );
+        assert!(
+            r.energy.relative_residual.abs() < 1e-5,
+            "{theta} deg: energy residual {}",
+            r.energy.relative_residual
+        );
+    }
+}

@@ -314,8 +314,7 @@ impl DesignPoint {
             min_margin,
             bottoming,
             bottoming_unconfirmed: bottoming
-                && r
-                    .warnings
+                && r.warnings
                     .iter()
                     .any(|w| matches!(w, Warning::BottomingAfterForgottenFace { .. })),
             error: if finished {

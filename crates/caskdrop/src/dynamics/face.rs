@@ -128,6 +128,14 @@ impl View<'_> {
         let dl = theta - theta_c;
         self.support(theta) * dl.cos() - self.slope(theta) * dl.sin()
     }
+
+    /// Horizontal coordinate of the lowest point at own angle `theta` along the horizontal
+    /// t(theta_c) of another own angle: p . t(theta_c) = S sin(Delta) + S' cos(Delta) (m), with
+    /// Delta = theta - theta_c; where it falls on a face crushed at theta_c.
+    pub fn support_point_offset(&self, theta: f64, theta_c: f64) -> f64 {
+        let dl = theta - theta_c;
+        self.support(theta) * dl.sin() + self.slope(theta) * dl.cos()
+    }
 }
 
 /// A crushed face in the body frame: the points rho n(theta_c) + u t(theta_c),
@@ -246,6 +254,59 @@ mod tests {
             u_c: 0.7,
             b: 0.3,
             k: 1e6,
+        }
+    }
+
+    /// One point at (axial l, radial r) from the CG: S = p . n(theta), S' = p . t(theta).
+    struct Point(f64, f64);
+    impl LimiterModel for Point {
+        fn support_depth(&self, th: f64) -> f64 {
+            self.0 * th.sin() + self.1 * th.cos()
+        }
+        fn support_slope(&self, th: f64) -> f64 {
+            self.0 * th.cos() - self.1 * th.sin()
+        }
+        fn contact_arm(&self, th: f64, _d: f64) -> f64 {
+            self.support_slope(th)
+        }
+        fn static_force(&self, _th: f64, _d: f64) -> f64 {
+            0.0
+        }
+        fn crush_split(&self, _th: f64, d: f64) -> (f64, f64) {
+            (d, 0.0)
+        }
+        fn available_crush(&self, _th: f64) -> f64 {
+            1.0
+        }
+        fn dynamic_factor(&self, _th: f64, _d: f64, _v: f64) -> f64 {
+            1.0
+        }
+        fn unloading_stiffness(&self) -> f64 {
+            1e6
+        }
+    }
+
+    #[test]
+    fn the_lowest_point_is_placed_on_a_face_at_another_angle_by_its_body_coordinates() {
+        // a point limiter is its own lowest point at every angle: its depth along n(theta_c)
+        // and its offset along t(theta_c) are its body coordinates, whatever the current angle
+        let pt = Point(2.0, 0.5);
+        let v = View { lim: &pt };
+        for &tc in &[0.0f64, 0.3, 1.2] {
+            let (n, t) = (
+                2.0 * tc.sin() + 0.5 * tc.cos(),
+                2.0 * tc.cos() - 0.5 * tc.sin(),
+            );
+            for &th in &[-1.0f64, 0.0, 0.4, 1.5] {
+                assert!(
+                    (v.support_point_depth(th, tc) - n).abs() < 1e-12,
+                    "{th} {tc}"
+                );
+                assert!(
+                    (v.support_point_offset(th, tc) - t).abs() < 1e-12,
+                    "{th} {tc}"
+                );
+            }
         }
     }
 

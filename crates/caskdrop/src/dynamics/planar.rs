@@ -346,12 +346,18 @@ impl OdeSystem<12> for Sys<'_> {
                     match self.lc[i].face {
                         None => le.d,
                         Some(face) => {
-                            // beyond a rounding tolerance: a face that is the lowest point
-                            // itself (a point limiter) is never "intact virgin material"
-                            let intact = face.rho
-                                - self.views[i].support_point_depth(le.th, face.theta_c)
-                                - 1e-9;
-                            le.d.min(intact)
+                            // the lowest point is intact material unless the face's cut
+                            // removed it: beyond the face's plane *and* within its chord
+                            // (beyond a rounding tolerance: a face that is the lowest point
+                            // itself, a point limiter, is never "intact virgin material")
+                            let v = &self.views[i];
+                            let below_plane =
+                                face.rho - v.support_point_depth(le.th, face.theta_c) - 1e-9;
+                            let off_chord =
+                                (v.support_point_offset(le.th, face.theta_c) - face.u_c).abs()
+                                    - face.b
+                                    - 1e-9;
+                            le.d.min(below_plane.max(off_chord))
                         }
                     }
                 }
