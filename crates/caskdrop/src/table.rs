@@ -342,12 +342,12 @@ pub fn utc_string(secs: u64) -> String {
     )
 }
 
-/// A table of typed cells with a title, column headers (units in brackets, "F [kip]") and notes.
+/// A table of typed cells with a title, column headers (units in brackets, "F \[kip\]") and notes.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Table {
     /// title line
     pub title: String,
-    /// column headers, with units, e.g. "F [kip]"
+    /// column headers, with units, e.g. "F \[kip\]"
     pub headers: Vec<String>,
     /// rows of cells
     pub rows: Vec<Vec<Cell>>,

@@ -321,7 +321,7 @@ fn split_number(text: &str, q: Quantity) -> Result<(f64, &str), UnitError> {
 
 /// Parse `text` as the quantity `q` and return its value in SI units.
 ///
-/// Temperatures return kelvin: T[K] = T[C] + 273.15 = (T[F] - 32) 5/9 + 273.15.
+/// Temperatures return kelvin: T\[K\] = T\[C\] + 273.15 = (T\[F\] - 32) 5/9 + 273.15.
 pub fn parse_quantity(text: &str, q: Quantity) -> Result<f64, UnitError> {
     let (value, unit) = split_number(text, q)?;
     if unit.is_empty() {

@@ -38,9 +38,9 @@ pub struct TestComparison {
     pub predicted: PulseMetrics,
     /// curve-shape comparison of the aligned full-size histories
     pub curve: Comparison,
-    /// measured deceleration history, full size: (t from pulse start [s], a [g])
+    /// measured deceleration history, full size: (t from pulse start \[s\], a \[g\])
     pub measured_history: Vec<(f64, f64)>,
-    /// predicted history, full size: (t from pulse start [s], a [g])
+    /// predicted history, full size: (t from pulse start \[s\], a \[g\])
     pub predicted_history: Vec<(f64, f64)>,
     /// warnings of the record and the comparison
     pub warnings: Vec<String>,

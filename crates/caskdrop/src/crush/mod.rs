@@ -10,7 +10,7 @@
 //!
 //! and the increment goes to the interface with the smaller one (p1 A1 < p2 A2: external crush,
 //! otherwise internal); F(d + delta) is that smaller force and d = d_ext + d_int. A_z are the
-//! off-axis-weighted areas of honeycomb zone z ([`crate::geometry::footprint`]).
+//! off-axis-weighted areas of honeycomb zone z (`crate::geometry::footprint`).
 //!
 //! Strain. The paper does not say which thickness turns crush into the strain of its pressure
 //! law; the deck chooses ([`StrainMeasure`], `[crush] strain = ...`):
@@ -96,11 +96,11 @@ pub struct CrushCurve {
     pub d_int: Vec<f64>,
     /// which interface took the increment ending at each point (the first point: External)
     pub site: Vec<CrushSite>,
-    /// geometric external area per zone at d_ext (m^2): area_ext[zone][k]
+    /// geometric external area per zone at d_ext (m^2): area_ext\[zone\]\[k\]
     pub area_ext: Vec<Vec<f64>>,
     /// geometric internal area per zone at d_int (m^2)
     pub area_int: Vec<Vec<f64>>,
-    /// force carried by each zone at the crushing interface (N): zone_force[zone][k]
+    /// force carried by each zone at the crushing interface (N): zone_force\[zone\]\[k\]
     pub zone_force: Vec<Vec<f64>>,
     /// u of the external footprint's force centroid (m, limiter frame)
     pub centroid_u: Vec<f64>,
@@ -251,7 +251,7 @@ fn check_materials(zones: &ZoneMap, materials: &[Material]) -> Result<(), CrushE
 /// by: the zone's cell direction and its material's transverse ratio rho in the material's law,
 /// k = cos^2 phi + rho sin^2 phi for uniaxial honeycomb, 1 for cross-core
 /// ([`crate::material::CellDirection::off_axis_factor`]). The zones' materials must be in
-/// `materials` ([`check_materials`]).
+/// `materials` (`check_materials`).
 pub fn off_axis_law<'a>(
     zones: &'a ZoneMap,
     materials: &'a [Material],

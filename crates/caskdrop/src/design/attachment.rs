@@ -71,7 +71,7 @@ impl AttachmentDemand {
 
 /// Demand on both limiters' attachments over the whole time history of a drop:
 /// F_axial = max_t m |a_axial(t)|, F_transverse = max_t m |a_transverse(t)|
-/// ([`point_acceleration`] at the centroid), margins = capacity - demand.
+/// (`point_acceleration` at the centroid), margins = capacity - demand.
 pub fn attachment_demand(p: &Package, r: &Response) -> Vec<AttachmentDemand> {
     [End::Top, End::Bottom]
         .into_iter()

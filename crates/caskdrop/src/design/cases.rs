@@ -67,7 +67,7 @@ pub fn crush_sets(spec: &DesignSpec, zones: &[String]) -> Vec<Vec<f64>> {
     }
 }
 
-/// Temperature in Celsius for labels: T[C] = T[K] - 273.15.
+/// Temperature in Celsius for labels: T\[C\] = T\[K\] - 273.15.
 pub fn celsius(t_kelvin: f64) -> f64 {
     t_kelvin - ZERO_CELSIUS
 }

@@ -243,7 +243,7 @@ pub struct McResult {
 impl Study {
     /// The Monte Carlo study: `n` samples, sample i drawing (crush factor, weight factor, angle)
     /// in that order from its own stream (seed, i); each drop uses the nominal curves scaled by
-    /// the crush factor ([`ScaledLimiter`], exact for a common factor) and the package with mass
+    /// the crush factor (`ScaledLimiter`, exact for a common factor) and the package with mass
     /// and inertia scaled by the weight factor, at the ambient temperature. Runs on all cores;
     /// `progress(n)` is called as samples complete.
     pub fn monte_carlo(

@@ -27,7 +27,7 @@ pub struct SweepAngle {
     pub label: String,
 }
 
-/// Checks the sweep step: finite, at least [`MIN_STEP_DEG`], at most 90 deg and dividing 90 deg
+/// Checks the sweep step: finite, at least `MIN_STEP_DEG`, at most 90 deg and dividing 90 deg
 /// into a whole number of steps (n = 90 / step within 1e-6 of an integer).
 pub fn check_step(step_deg: f64) -> Result<usize, DesignError> {
     let bad = |reason: String| DesignError::Step {
@@ -738,7 +738,7 @@ impl Study {
     }
 
     /// Number of drops [`Study::envelope`] runs (for a progress bar): cases x angles, plus the
-    /// slapdown-critical refinement (at most [`GOLDEN_STEPS`] drops and one per case).
+    /// slapdown-critical refinement (at most `GOLDEN_STEPS` drops and one per case).
     pub fn planned_drops(&self) -> usize {
         self.cases.len() * (self.angles.len() + 1) + GOLDEN_STEPS
     }

@@ -56,13 +56,13 @@ impl Resolution {
 pub struct InterfaceAreas {
     /// grid step delta (m)
     pub delta: f64,
-    /// geometric area per zone per node, area[zone][k] (m^2)
+    /// geometric area per zone per node, area\[zone\]\[k\] (m^2)
     pub area: Vec<Vec<f64>>,
     /// off-axis-weighted area per zone per node: sum of k_c dA over the footprint (m^2), where
     /// k_c is the off-axis strength factor of the column
     pub weighted: Vec<Vec<f64>>,
     /// first moment about u = 0 of the off-axis-weighted footprint per zone: sum of k_c u dA
-    /// (m^3), moment[zone][k]; with the zones' crush strengths it gives the force centroid
+    /// (m^3), moment\[zone\]\[k\]; with the zones' crush strengths it gives the force centroid
     pub moment: Vec<Vec<f64>>,
 }
 

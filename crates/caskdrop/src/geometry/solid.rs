@@ -273,7 +273,7 @@ impl SolidOfRevolution {
     /// [`SolidOfRevolution::column_exit`] with the id of the surface it exits through
     /// (0: first end face, 1: last end face, 2 + i: the surface that begins with profile segment
     /// i; see [`SolidOfRevolution::surface_ids`]). This is the reference: it tries every segment
-    /// and face; [`PreparedSolid::exit`] gives the same answer in logarithmic time.
+    /// and face; `PreparedSolid::exit` gives the same answer in logarithmic time.
     pub fn column_exit_surface(&self, o: Orientation, u: f64, v: f64) -> Option<(f64, u32)> {
         let mut best = f64::NEG_INFINITY;
         let mut id = 0u32;

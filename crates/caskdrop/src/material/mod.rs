@@ -1,6 +1,6 @@
 //! The crush material and its laws: the honeycomb pressure-strain law p = f(p_c, eps) (paper
-//! section 3, here), the off-axis reduction of uniaxial honeycomb ([`off_axis`]), the dynamic
-//! (rate) multiplier z(v) (paper section 6, [`rate`]) and the temperature factor on crush
+//! section 3, here), the off-axis reduction of uniaxial honeycomb (`off_axis`), the dynamic
+//! (rate) multiplier z(v) (paper section 6, `rate`) and the temperature factor on crush
 //! strength (here).
 
 mod off_axis;

@@ -226,7 +226,7 @@ pub const ACCELEROGRAM_RATE_HZ: f64 = 20_000.0;
 /// The predicted accelerometer readings of a drop, uniformly resampled at `rate_hz`, in the
 /// accelerogram format that the test-data import reads ([`crate::accelerogram::parse_csv`]):
 /// `time [ms]` from first contact, then the reading at the CG, at the top end and at the bottom
-/// end [g] (the specific force: contact force over the weight at the CG, plus the rigid-body
+/// end \[g\] (the specific force: contact force over the weight at the CG, plus the rigid-body
 /// rotation terms at the ends), a `# positions:` comment with the ends' axial positions from the
 /// CG, and 10 ms of free fall (reading 0 g) before first contact. The record ends 20 % (at
 /// least 10 ms) after the end of the primary and the secondary impact: the rebounds and the

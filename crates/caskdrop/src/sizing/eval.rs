@@ -129,7 +129,7 @@ impl Criteria {
     }
 
     /// As [`Criteria::of`], a bottoming drop's crush ratio taken as 1 + deficit / available when
-    /// `deficit` gives the crush it lacked ([`bottoming_deficit`]): the optimiser then sees how
+    /// `deficit` gives the crush it lacked (`bottoming_deficit`): the optimiser then sees how
     /// far from passing it is, not a flat 1.
     pub fn of_with(
         points: &[DesignPoint],
@@ -244,7 +244,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// The working set's criteria at these nominal zone strengths (bottoming drops with their
-    /// crush deficit, [`bottoming_deficit`]).
+    /// crush deficit, `bottoming_deficit`).
     pub fn criteria(&self, strengths: &[(String, f64)]) -> Result<Criteria, DesignError> {
         let s = self
             .study

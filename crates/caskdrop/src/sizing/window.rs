@@ -19,7 +19,7 @@ pub struct WindowRow {
     /// angle of it (deg)
     pub peak_g_theta: f64,
     /// highest crush / available crush (1 + the crush lacked / available where a single impact
-    /// bottoms out, [`super::eval::bottoming_deficit`]; at least 1 for any bottoming)
+    /// bottoms out, `super::eval::bottoming_deficit`; at least 1 for any bottoming)
     pub crush_ratio: f64,
     /// angle of it (deg)
     pub crush_theta: f64,
