@@ -900,6 +900,13 @@ impl<'a> Run<'a> {
                 if self.open[i].is_none() {
                     self.open_impact(i, t, y, e);
                     self.track(e);
+                    // its reading is the one at this instant (no segment of it to search)
+                    if let Some(o) = self.open[i] {
+                        let s = &mut self.impacts[o].summary;
+                        s.peak_g = e.normal / (self.pkg.mass * G0);
+                        s.peak_decel = s.peak_g * G0;
+                        s.t_peak = t;
+                    }
                 }
                 if let Some((at, crush)) = self.forgotten[i] {
                     self.warnings.push(Warning::BottomingAfterForgottenFace {
