@@ -161,10 +161,7 @@ fn the_size_command_writes_a_deck_that_holds_its_strengths_or_none_when_infeasib
         &|_| {},
     )
     .unwrap_err();
-    assert!(
-        e.to_string().contains("angle 7 deg is not a sweep angle"),
-        "{e}"
-    );
+    assert!(e.to_string().contains("7 deg: not a sweep angle"), "{e}");
 }
 
 #[test]

@@ -124,17 +124,8 @@ fn rocking_past_the_end_face_lands_on_the_other_corner_instead_of_bottoming() {
     use caskdrop::dynamics::Outcome;
     let p = builtin_example().unwrap();
     let o = DropOptions::default();
-    let areas = PackageAreas::build(
-        &p,
-        -90f64.to_radians(),
-        90f64.to_radians(),
-        1f64.to_radians(),
-        o.settings,
-    )
-    .unwrap();
-    let tables = areas.tables(&p).unwrap();
     for theta in [74.0, 81.0, 86.0] {
-        let r = run_with_tables(&p, f64::to_radians(theta), &tables, &o).unwrap();
+        let (r, _) = caskdrop::pipeline::run_drop(&p, theta, &o).unwrap();
         assert_eq!(r.outcome, Outcome::Rest, "{theta} deg: {:?}", r.outcome);
         assert!(
             r.impacts.iter().all(|i| i.bottoming.is_none()),
@@ -144,6 +135,8 @@ fn rocking_past_the_end_face_lands_on_the_other_corner_instead_of_bottoming() {
             r.impacts.len() >= 2,
             "{theta} deg: the rocking impacts are found"
         );
+        // the balance closes to the integrator's error (2e-7 here), far inside the 1e-3 a run
+        // may have before it is an error
         assert!(
             r.energy.relative_residual.abs() < 1e-5,
             "{theta} deg: energy residual {}",

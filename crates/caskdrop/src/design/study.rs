@@ -653,7 +653,7 @@ impl Study {
                 .find(|a| (a.deg - d).abs() < 1e-6)
                 .ok_or_else(|| {
                     DesignError::Spec(format!(
-                        "angle {d} deg is not a sweep angle (0 to 90 deg by {} deg, and the special angles)",
+                        "{d} deg: not a sweep angle of the study (0 to 90 deg by {} deg, and the special angles)",
                         self.theta_step_deg
                     ))
                 })?;

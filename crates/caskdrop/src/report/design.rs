@@ -15,6 +15,18 @@ use crate::package::inferred_note;
 use crate::table::{num, q, q_opt, Cell, Table};
 use crate::units::{Shown, UnitSystem};
 
+/// The headers of the worst values over a sweep: the highest CG peak g and the deepest crush
+/// over the available, each with its angle, and the least crush margin.
+pub fn worst_headers(u: UnitSystem) -> [String; 5] {
+    [
+        "max peak g CG [g]".to_string(),
+        "theta of max peak g [deg]".into(),
+        "max crush / available [-]".into(),
+        "theta of max crush / available [deg]".into(),
+        u.header("least margin", Shown::Length),
+    ]
+}
+
 /// The note every table with decelerations carries.
 pub const DECEL_NOTE: &str = "deceleration: the contact force over the weight, z F / (M g), at the CG (what an accelerometer there reads, in g)";
 
@@ -369,12 +381,8 @@ pub fn tolerance_table(s: &Study, e: &Envelope, u: UnitSystem) -> Table {
     for z in &zones {
         h.push(u.header(&format!("p_c {z}"), Shown::Pressure));
     }
+    h.extend(worst_headers(u));
     h.extend([
-        "max peak g CG [g]".to_string(),
-        "theta of max peak g [deg]".into(),
-        "max crush / available [-]".into(),
-        "theta of max crush / available [deg]".into(),
-        u.header("least margin", Shown::Length),
         "theta of least margin [deg]".into(),
         "bottoming points".into(),
         "verdict".into(),

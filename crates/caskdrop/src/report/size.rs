@@ -137,12 +137,8 @@ pub fn window_table(w: &StrengthWindow, study: &Study, u: UnitSystem) -> Table {
     for (z, _) in &zones {
         h.push(u.header(&format!("p_c {z}"), Shown::Pressure));
     }
+    h.extend(super::design::worst_headers(u));
     h.extend([
-        "max peak g CG [g]".to_string(),
-        "theta of max peak g [deg]".into(),
-        "max crush / available [-]".into(),
-        "theta of max crush / available [deg]".into(),
-        u.header("least margin", Shown::Length),
         "bottoming drops".into(),
         "unfinished drops".into(),
         "verdict".into(),
